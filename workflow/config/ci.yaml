@@ -59,7 +59,9 @@ fluid:
       dt: [6.0e-4, 3.0e-4, 1.5e-4]
     tolerance: {rms: 0.35}
   decay:
-    # l0 = 5.25 mm = 0.609 / 116 (11 l0 = 57.75 mm, 22 l0 = 115.5 mm deep), about 2.5
+    # l0 = 5.25 mm = 0.609 / 116 (11 l0 = 57.75 mm, 22 l0 = 115.5 mm deep), a step of
+    # 2 l0 (step_height 10.5 mm, a1 = 11.6 mm: larger than paper.yaml's for case 1, a
+    # regression guard at a coarse lattice, not a test of linear theory), about 2.5
     # periods each (~1.5 min each). Band: LOOSENED to 20 % here, a regression guard that
     # catches a broken solver (no sloshing, a wrong mode): at this resolution, with the
     # scenes' (p_j - min p) gradient, Case 1's period comes out 10.5 % short (11 layers)
@@ -70,7 +72,7 @@ fluid:
       scene: workflow/scenes/sloshing_case1_decay.toml
       tank: [0.609, 0.3445]
       depth: 0.0574
-      step: 2
+      step_height: 0.0105
       l0: 0.00525
       dt: 6.0e-4
       end: 4.2
@@ -80,12 +82,22 @@ fluid:
       scene: workflow/scenes/sloshing_case2_decay.toml
       tank: [0.609, 0.3445]
       depth: 0.1148
-      step: 2
+      step_height: 0.0105
       l0: 0.00525
       dt: 6.0e-4
       end: 3.0
       probes: eta_
       tolerance: {period: 0.2}
+  gradient:
+    # Sensitivity to the pressure-gradient model (fluid.gradient, mpsfem/fluid/solver.py):
+    # the decay of `decay` run once per model at one coarse level, all else as its scene
+    # (collision distance 0.9 l0 for both). Reported in the manuscript, not checked: the
+    # seed paper's (p_i + p_j) is the model the scenes moved away from. 2 x ~1.5 min.
+    decay: case2
+    l0: 0.00525
+    dt: 6.0e-4
+    end: 3.0
+    models: [minimum, sum]
   roll:
     case1:
       # l0 = 7 mm (8 l0 = 56 mm deep), 2 s (1.2 periods of the roll), ~1.5 min. dt = 2.5e-4:

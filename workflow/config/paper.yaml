@@ -70,17 +70,21 @@ fluid:
     # original MPS, plus about 10 % for the two digitisations: RMS <= 0.35.
     tolerance: {rms: 0.35}
   decay:
-    # Free decay from a two-spacing step (tank at rest), the case fluid (oil). Depth: the
+    # Free decay from a step of the surface (tank at rest), the case fluid (oil). Depth: the
     # nearest whole number of l0 (case 1: 29 l0 = 58 mm; case 2: 57 l0 = 114 mm); the theory
-    # is taken at the run's depth. At l0 = 2 mm the mode-1 amplitude is 4.4 mm, a/h = 0.076
-    # and 0.039: weakly nonlinear corrections to the linear period stay near 1 % and below
-    # (an estimate, (9/64)(a/h)^2/(kh)^2 in shallow water). Band: the issue's 3 %.
+    # is taken at the run's depth. step_height: the step, rounded to whole l0; the first
+    # mode starts at 1.10 times it. Chosen as large as the linear theory allows: the weakly
+    # nonlinear correction to the period, estimated as (9/64)(a/h)^2/(kh)^2 (shallow water),
+    # near 1 % for case 1 (4 mm: a = 4.4 mm, a/h = 0.076, kh = 0.30) and 0.4 % for case 2
+    # (10 mm: a = 11 mm, a/h = 0.096, kh = 0.59). A step of two spacings at l0 = 2 mm
+    # (a = 4.4 mm) left case 2's wave small against the particle noise: -5.3 % (session 3).
+    # Band: the issue's 3 %.
     case1:
       # 8,800 fluid particles (11,400 with walls), 27,500 steps at 65 ms: about 30 min.
       scene: workflow/scenes/sloshing_case1_decay.toml
       tank: [0.609, 0.3445]
       depth: 0.0574
-      step: 2
+      step_height: 0.004
       l0: 0.002
       dt: 2.0e-4
       end: 5.5
@@ -91,12 +95,22 @@ fluid:
       scene: workflow/scenes/sloshing_case2_decay.toml
       tank: [0.609, 0.3445]
       depth: 0.1148
-      step: 2
+      step_height: 0.010
       l0: 0.002
       dt: 2.0e-4
       end: 4.5
       probes: eta_
       tolerance: {period: 0.03}
+  gradient:
+    # Sensitivity to the pressure-gradient model (fluid.gradient, mpsfem/fluid/solver.py):
+    # the decay of `decay` run once per model at one coarse level, all else as its scene
+    # (collision distance 0.9 l0 for both). Reported in the manuscript, not checked: the
+    # seed paper's (p_i + p_j) is the model the scenes moved away from. 2 x ~1.5 min.
+    decay: case2
+    l0: 0.00525
+    dt: 6.0e-4
+    end: 3.0
+    models: [minimum, sum]
   roll:
     case1:
       # The seed paper's resolution: l0 = 2 mm, dt = 2e-4 (Courant 0.11 for sqrt(2 g h));

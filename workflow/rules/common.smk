@@ -130,7 +130,14 @@ def fluid_run(study, l0, dt, name="timeseries.csv"):
 
 
 def fluid_settings(study):
-    """The config entry of a study: fluid.hydrostatic, .dam_break, .decay.<c>, .roll.<c>."""
+    """The config entry of a study: fluid.hydrostatic, .dam_break, .decay.<c>, .roll.<c>;
+    for "gradient_<model>", the decay case fluid.gradient names, at its level, with
+    ``gradient`` set to the model (a sensitivity run: no tolerance, so no check)."""
+    if study.startswith("gradient_"):
+        g = FLUID["gradient"]
+        base = {k: v for k, v in FLUID["decay"][g["decay"]].items() if k != "tolerance"}
+        level = {k: g[k] for k in ("l0", "dt", "end")}
+        return {**base, **level, "gradient": study[len("gradient_") :]}
     for group in ("decay", "roll"):
         if study.startswith(f"{group}_"):
             return FLUID[group][study[len(group) + 1 :]]
@@ -144,6 +151,11 @@ def fluid_studies():
         + [f"decay_{c}" for c in FLUID["decay"]]
         + [f"roll_{c}" for c in FLUID["roll"]]
     )
+
+
+def gradient_studies():
+    """The pressure-gradient sensitivity runs, one study per model of fluid.gradient."""
+    return [f"gradient_{m}" for m in FLUID["gradient"]["models"]]
 
 
 def fluid_levels(study):
@@ -172,22 +184,25 @@ def hydrostatic_snapshot():
 HYDROSTATIC_SNAPSHOT = snapshot_name(FLUID["hydrostatic"]["end"])
 
 
-def tank_blocks(tank, depth, l0, step):
+def tank_blocks(tank, depth, l0, step_height):
     """Fluid blocks filling a tank of length tank[0] to the depth nearest to ``depth`` in
     whole spacings l0, as a TOML array of inline tables.
 
-    The columns (as many whole l0 as fit) are centred in the tank. With step > 0 the left
-    third is ``step`` spacings higher and the right third ``step`` spacings lower (the
-    middle third at the mean depth): the initial tilt of a free-decay run, whose cosine
-    series has no mode 2 or 3. With step = 0, one block at rest.
+    The columns (as many whole l0 as fit) are centred in the tank. With step_height > 0 the
+    left third is higher and the right third lower by the whole number of spacings nearest
+    to ``step_height`` (at least one; the middle third at the mean depth): the initial tilt
+    of a free-decay run, whose cosine series has no mode 2 or 3 and whose first mode has
+    the amplitude (4 / pi) sin(pi / 3) = 1.10 times the step. With step_height = 0, one
+    block at rest.
     """
     length = tank[0]
     columns = int(length / l0 + 1e-9)
     rows = round(depth / l0)
     x0 = 0.5 * (length - columns * l0)
-    if step == 0:
+    if step_height == 0:
         widths, heights = [columns], [rows]
     else:
+        step = max(1, round(step_height / l0))
         side = round(columns / 3)
         widths, heights = [side, columns - 2 * side, side], [
             rows + step,
@@ -210,10 +225,12 @@ def fluid_override_items(study, l0):
     items = [f"time.end={s['end']}"] if "end" in s else []
     if study == "hydrostatic":
         items.append(f"output.snapshots=[{s['end']}]")
-    elif study.startswith("decay_"):
+    elif study.startswith(("decay_", "gradient_")):
         items.append(
-            f"fluid.blocks={tank_blocks(s['tank'], s['depth'], l0, s['step'])}"
+            f"fluid.blocks={tank_blocks(s['tank'], s['depth'], l0, s['step_height'])}"
         )
+    if "gradient" in s:
+        items.append(f"fluid.gradient={s['gradient']}")
     elif study.startswith("roll_"):
         items.append(f"fluid.blocks={tank_blocks(s['tank'], s['depth'], l0, 0)}")
     return items
@@ -251,12 +268,14 @@ def reference_sidecar():
 
 
 def fluid_figures():
-    """The fluid validation figures: dam-break front, hydrostatic pressure, decays, rolls."""
+    """The fluid validation figures: dam-break front, hydrostatic pressure, decays, the
+    gradient sensitivity, rolls."""
     out = [
         f"{FIGURES}/fluid_dam_break_front.png",
         f"{FIGURES}/fluid_hydrostatic_pressure.png",
     ]
     out += [f"{FIGURES}/fluid_decay_{c}.png" for c in FLUID["decay"]]
+    out.append(f"{FIGURES}/fluid_gradient_sensitivity.png")
     out += [f"{FIGURES}/fluid_roll_{c}.png" for c in FLUID["roll"]]
     return out
 

@@ -16,7 +16,7 @@ rule simulate_fluid:
     log:
         f"{RUNS}/fluid/{{study}}/l0_{{l0}}_dt_{{dt}}/run.log",
     wildcard_constraints:
-        study="dam_break|decay_[A-Za-z0-9]+|roll_[A-Za-z0-9]+",
+        study="dam_break|decay_[A-Za-z0-9]+|gradient_[A-Za-z0-9]+|roll_[A-Za-z0-9]+",
     conda:
         ENV
     threads: 2
@@ -108,7 +108,7 @@ rule compare_decay:
     log:
         f"{RUNS}/fluid/{{study}}/compare.log",
     wildcard_constraints:
-        study="decay_[A-Za-z0-9]+",
+        study="decay_[A-Za-z0-9]+|gradient_[A-Za-z0-9]+",
     conda:
         ENV
     threads: 1
@@ -186,6 +186,21 @@ rule figure_decay:
     threads: 1
     script:
         "../scripts/figure_decay.py"
+
+
+rule figure_gradient:
+    input:
+        modal=[f"{RUNS}/fluid/{s}/modal.csv" for s in gradient_studies()],
+        metrics=[f"{RUNS}/fluid/{s}/metrics.json" for s in gradient_studies()],
+    output:
+        f"{FIGURES}/fluid_gradient_sensitivity.png",
+    log:
+        f"{RUNS}/logs/figure_gradient.log",
+    conda:
+        ENV
+    threads: 1
+    script:
+        "../scripts/figure_gradient.py"
 
 
 rule figure_roll:

@@ -77,7 +77,7 @@ properties:
       the fluid validations of issue 3, section 4. Every run is a scene of
       workflow/scenes/ with l0, dt (and where stated end time and fluid blocks) set by
       --set overrides; the run folder is named after l0 and dt.
-    required: [hydrostatic, dam_break, decay, roll]
+    required: [hydrostatic, dam_break, decay, gradient, roll]
     additionalProperties: false
     properties:
       hydrostatic:
@@ -134,13 +134,13 @@ properties:
         description: free sloshing decay, one entry per case
         additionalProperties:
           type: object
-          required: [scene, tank, depth, step, l0, dt, end, probes, tolerance]
+          required: [scene, tank, depth, step_height, l0, dt, end, probes, tolerance]
           additionalProperties: false
           properties:
             scene: {type: string}
             tank: {type: array, description: "tank length and height (m), as in the scene's wall", items: {type: number, exclusiveMinimum: 0}, minItems: 2, maxItems: 2}
             depth: {type: number, exclusiveMinimum: 0, description: the case's mean depth (m); the run uses the nearest whole number of l0}
-            step: {type: integer, minimum: 1, description: initial step of the surface in l0 (left third up, right third down)}
+            step_height: {type: number, exclusiveMinimum: 0, description: "initial step of the surface (m), rounded to whole l0, at least one (left third up, right third down)"}
             l0: {type: number, exclusiveMinimum: 0, description: particle spacing (m)}
             dt: {type: number, exclusiveMinimum: 0, description: "fluid time step (s); must divide the scene's output.every"}
             end: {type: number, exclusiveMinimum: 0}
@@ -151,6 +151,17 @@ properties:
               additionalProperties: false
               properties:
                 period: {type: number, exclusiveMinimum: 0, description: band on |T / T_theory - 1| of the first mode}
+      gradient:
+        type: object
+        description: sensitivity to the pressure-gradient model, the decay of one case run once per model; reported, not checked
+        required: [decay, l0, dt, end, models]
+        additionalProperties: false
+        properties:
+          decay: {type: string, description: the fluid.decay case whose scene and initial surface are run}
+          l0: {type: number, exclusiveMinimum: 0, description: particle spacing (m)}
+          dt: {type: number, exclusiveMinimum: 0, description: "fluid time step (s); must divide the scene's output.every"}
+          end: {type: number, exclusiveMinimum: 0}
+          models: {type: array, minItems: 1, items: {type: string, enum: [sum, minimum]}, description: "values of fluid.gradient, one run each"}
       roll:
         type: object
         description: the tank rolling as in its case, one entry per case; the guards must stay quiet

@@ -109,9 +109,10 @@ label = (f"{scene.name} (h = {depth * 1e3:.1f} mm, l0 {l0:g} m, dt {info['fluid_
          f"{estimate})")
 source = ("linear theory w^2 = g k tanh(k h), k = pi/L, at the run's depth "
           f"(T = {T_theory:.4f} s; case depth {s['depth'] * 1e3:g} mm)")
-checks = [check(f"first-mode period error |T/T_lin - 1|, {label}", abs(error), 0.0,
-                s["tolerance"]["period"], source),
-          status_check(info, label)]
+# a sensitivity run (fluid.gradient) has no tolerance: its period is reported, not checked
+checks = ([check(f"first-mode period error |T/T_lin - 1|, {label}", abs(error), 0.0,
+                 s["tolerance"]["period"], source)] if "tolerance" in s else [])
+checks.append(status_check(info, label))
 pd.DataFrame({"t": t, "a1": a1, "a1_smooth": a1_smooth,
               "eta_wall": eta[:, np.argmin(x)]}).to_csv(
     snakemake.output.modal, index=False)
@@ -120,6 +121,7 @@ write_metrics(snakemake.output.metrics, checks,
               period_error=error, crossings=tz.tolist(), first_peak=first_peak,
               T_half_periods=T_half,
               T_fit=T_fit, zeta_fit=zeta_fit, l0=l0, dt=info["fluid_dt"],
+              gradient=s.get("gradient", scene.fluid.gradient),
               wall_s=info["wall_time_s"].get("fluid"), status=info["status"],
               report=[{"metric": f"damping ratio (damped-sine fit), {label}", "value": zeta_fit,
                        "note": f"fitted period {T_fit:.4f} s ({T_fit / T_theory - 1:+.3f})"},

@@ -139,7 +139,11 @@ for case in settings["decay"]:
         f"DecayCaseDepth{suffix}": f"{1e3 * m['case_depth']:.1f}",
         f"DecayLzero{suffix}": f"{1e3 * m['l0']:g}", f"DecayDt{suffix}": f"{m['dt']:g}",
         f"DecayLayers{suffix}": f"{m['depth'] / m['l0']:.0f}",
-        f"DecayStep{suffix}": str(settings["decay"][case]["step"]),
+        f"DecayStep{suffix}": f"{1e3 * settings['decay'][case]['step_height']:g}",
+        f"DecayAmplitude{suffix}": fixed(1e3 * m["first_peak"], ".1f"),
+        f"DecayNonlinear{suffix}": fixed(
+            100 * 9 / 64 * (m["first_peak"] / m["depth"]) ** 2
+            / (math.pi * m["depth"] / settings["decay"][case]["tank"][0]) ** 2, ".1f"),
         f"DecayTheory{suffix}": fixed(m["T_theory"], ".3f"),
         f"DecayPeriod{suffix}": fixed(m["T_theory"] * (1 + error), ".3f"),
         f"DecayError{suffix}": percent(error, "+.1f"),
@@ -168,6 +172,21 @@ macros["DecaySummary"] = "; ".join(sentences)
 macros["DecayOutlook"] = ("Every period therefore passes this check." if all(passed) else
                           "The sloshing period therefore does not pass this validation at the "
                           "resolution run.")
+
+# the pressure-gradient sensitivity: the same decay with each model of fluid.gradient
+g = snakemake.params.fluid["gradient"]
+macros["GradientCase"] = g["decay"].replace("case", "Case~")
+macros["GradientDepth"] = f"{1e3 * read(snakemake.input.gradient[0])['depth']:.1f}"
+macros["GradientLzero"] = f"{1e3 * g['l0']:g}"
+for path in snakemake.input.gradient:
+    m = read(path)
+    suffix = camel(m["gradient"])
+    macros.update({
+        f"GradientError{suffix}": percent(m["period_error"], "+.1f"),
+        f"GradientZeta{suffix}": fixed(m["zeta_fit"], ".2f"),
+        f"GradientMethod{suffix}": ("full periods" if math.isfinite(m["T_measured"])
+                                    else "a half period"),
+    })
 
 # the rolling tank without a baffle
 for case, scene_path in zip(settings["roll"], snakemake.input.roll_scenes):
