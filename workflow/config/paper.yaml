@@ -91,14 +91,16 @@ fluid:
       probes: eta_
       tolerance: {period: 0.03}
     case2:
-      # 17,300 fluid particles (20,000 with walls), 22,500 steps at 141 ms: about 55 min.
+      # 17,300 fluid particles (20,000 with walls), 15,000 steps at 141 ms: about 35 min.
+      # End 3 s, as in ci.yaml: 2.5 periods, five zero crossings of a1 (4.5 s gave four
+      # with the 4 mm step).
       scene: workflow/scenes/sloshing_case2_decay.toml
       tank: [0.609, 0.3445]
       depth: 0.1148
       step_height: 0.010
       l0: 0.002
       dt: 2.0e-4
-      end: 4.5
+      end: 3.0
       probes: eta_
       tolerance: {period: 0.03}
   gradient:
