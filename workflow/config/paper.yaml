@@ -73,11 +73,12 @@ fluid:
     # Free decay from a step of the surface (tank at rest), the case fluid (oil). Depth: the
     # nearest whole number of l0 (case 1: 29 l0 = 58 mm; case 2: 57 l0 = 114 mm); the theory
     # is taken at the run's depth. step_height: the step, rounded to whole l0; the first
-    # mode starts at 1.10 times it. Chosen as large as the linear theory allows: the weakly
-    # nonlinear correction to the period, estimated as (9/64)(a/h)^2/(kh)^2 (shallow water),
-    # near 1 % for case 1 (4 mm: a = 4.4 mm, a/h = 0.076, kh = 0.30) and 0.4 % for case 2
-    # (10 mm: a = 11 mm, a/h = 0.096, kh = 0.59). A step of two spacings at l0 = 2 mm
-    # (a = 4.4 mm) left case 2's wave small against the particle noise: -5.3 % (session 3).
+    # mode starts at 1.10 times it. The weakly nonlinear correction to the period,
+    # estimated as (9/64)(a/h)^2/(kh)^2 (shallow water), is near 1 % for case 1 at 4 mm
+    # (a = 4.4 mm, a/h = 0.076, kh = 0.30), the most that case allows. Case 2 runs the same
+    # 4 mm step (the run on record): its wave is then small against the particle noise
+    # (-5.3 %), and the next run to make is step_height 0.010 (a = 11 mm, a/h = 0.096,
+    # kh = 0.59: correction 0.4 %) with end 3.0 (about 35 min).
     # Band: the issue's 3 %.
     case1:
       # 8,800 fluid particles (11,400 with walls), 27,500 steps at 65 ms: about 30 min.
@@ -91,16 +92,14 @@ fluid:
       probes: eta_
       tolerance: {period: 0.03}
     case2:
-      # 17,300 fluid particles (20,000 with walls), 15,000 steps at 141 ms: about 35 min.
-      # End 3 s, as in ci.yaml: 2.5 periods, five zero crossings of a1 (4.5 s gave four
-      # with the 4 mm step).
+      # 17,300 fluid particles (20,000 with walls), 22,500 steps at 141 ms: about 55 min.
       scene: workflow/scenes/sloshing_case2_decay.toml
       tank: [0.609, 0.3445]
       depth: 0.1148
-      step_height: 0.010
+      step_height: 0.004
       l0: 0.002
       dt: 2.0e-4
-      end: 3.0
+      end: 4.5
       probes: eta_
       tolerance: {period: 0.03}
   gradient:
