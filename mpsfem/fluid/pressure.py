@@ -523,16 +523,7 @@ def amg_setup(indptr, indices, data, x, y, h, max_coarse):
         cy = acy
         n = nc
     for k in range(len(ptrs)):
-        ip = ptrs[k]
-        ind = inds[k]  # hoisted: a typed-list lookup per entry would dominate
-        dat = dats[k]
-        m = ip.size - 1
-        d = np.zeros(m)
-        for i in range(m):
-            for q in range(ip[i], ip[i + 1]):
-                if ind[q] == i:
-                    d[i] += dat[q]
-        invd.append(1.0 / d)
+        invd.append(1.0 / _diagonal(ptrs[k], inds[k], dats[k]))
     dense = np.zeros((n, n))
     ip = ptrs[-1]
     ind = inds[-1]
