@@ -88,7 +88,6 @@ def run_scene(scene: Scene, out_dir: str | Path, progress_stream=sys.stderr) -> 
                 progress.update(t, step)
             if step in snapshot_steps:
                 runner.snapshot(out, t)
-        info.update(runner.info(n_steps))
         info["status"] = "ok"
     except RunStopped as err:
         info.update(status="unstable", message=str(err), stopped_at_step=step, stopped_at_t=t)
@@ -98,8 +97,9 @@ def run_scene(scene: Scene, out_dir: str | Path, progress_stream=sys.stderr) -> 
                     stopped_at_t=t)
         raise
     finally:
-        if loop_start is not None:  # the loop's time, also when a guard stopped it
+        if loop_start is not None:  # the loop's time and counters, also when a guard stopped it
             wall[runner.name] = time.perf_counter() - loop_start
+            info.update(runner.info(n_steps))
         start = time.perf_counter()
         series.write(out / "timeseries.csv")
         wall["output"] = time.perf_counter() - start

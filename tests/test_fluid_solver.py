@@ -318,6 +318,8 @@ def test_too_large_dt_stops_on_the_courant_number(tmp_path, capsys):
     info = json.loads((tmp_path / "run.json").read_text())
     assert info["status"] == "unstable" and info["message"] == message
     assert info["stopped_at_step"] >= 1
+    # the solver's counters are those of the steps made, not of the start
+    assert info["ppe_iterations_per_step"] > 0
 
 
 def test_cli_run_of_an_unstable_scene_exits_3(tmp_path, capsys):
