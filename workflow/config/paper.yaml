@@ -75,10 +75,9 @@ fluid:
     # is taken at the run's depth. step_height: the step, rounded to whole l0; the first
     # mode starts at 1.10 times it. The weakly nonlinear correction to the period,
     # estimated as (9/64)(a/h)^2/(kh)^2 (shallow water), is near 1 % for case 1 at 4 mm
-    # (a = 4.4 mm, a/h = 0.076, kh = 0.30), the most that case allows. Case 2 runs the same
-    # 4 mm step (the run on record): its wave is then small against the particle noise
-    # (-5.3 %), and the next run to make is step_height 0.010 (a = 11 mm, a/h = 0.096,
-    # kh = 0.59: correction 0.4 %) with end 3.0 (about 35 min).
+    # (a = 4.4 mm, a/h = 0.076, kh = 0.30), the most that case allows. Case 2: 10 mm
+    # (a = 11 mm, a/h = 0.096, kh = 0.59: correction 0.4 %); with a 4 mm step its wave was
+    # small against the particle noise (-5.3 %, session 3).
     # Band: the issue's 3 %.
     case1:
       # 8,800 fluid particles (11,400 with walls), 27,500 steps at 65 ms: about 30 min.
@@ -92,14 +91,15 @@ fluid:
       probes: eta_
       tolerance: {period: 0.03}
     case2:
-      # 17,300 fluid particles (20,000 with walls), 22,500 steps at 141 ms: about 55 min.
+      # 17,300 fluid particles (20,000 with walls), 15,000 steps at 141 ms: about 35 min.
+      # End 3 s, as in ci.yaml: 2.5 periods (4.5 s with the 4 mm step gave four crossings).
       scene: workflow/scenes/sloshing_case2_decay.toml
       tank: [0.609, 0.3445]
       depth: 0.1148
-      step_height: 0.004
+      step_height: 0.010
       l0: 0.002
       dt: 2.0e-4
-      end: 4.5
+      end: 3.0
       probes: eta_
       tolerance: {period: 0.03}
   gradient:
