@@ -158,6 +158,11 @@ def gradient_studies():
     return [f"gradient_{m}" for m in FLUID["gradient"]["models"]]
 
 
+def gradient_files(name):
+    """File ``name`` (metrics.json, modal.csv) of every gradient sensitivity study."""
+    return [f"{RUNS}/fluid/{s}/{name}" for s in gradient_studies()]
+
+
 def fluid_levels(study):
     """(l0, dt) of every run of a study: the dam break's three levels, else one run."""
     s = fluid_settings(study)
@@ -229,10 +234,10 @@ def fluid_override_items(study, l0):
         items.append(
             f"fluid.blocks={tank_blocks(s['tank'], s['depth'], l0, s['step_height'])}"
         )
-    if "gradient" in s:
-        items.append(f"fluid.gradient={s['gradient']}")
     elif study.startswith("roll_"):
         items.append(f"fluid.blocks={tank_blocks(s['tank'], s['depth'], l0, 0)}")
+    if "gradient" in s:
+        items.append(f"fluid.gradient={s['gradient']}")
     return items
 
 

@@ -190,8 +190,8 @@ rule figure_decay:
 
 rule figure_gradient:
     input:
-        modal=[f"{RUNS}/fluid/{s}/modal.csv" for s in gradient_studies()],
-        metrics=[f"{RUNS}/fluid/{s}/metrics.json" for s in gradient_studies()],
+        modal=gradient_files("modal.csv"),
+        metrics=gradient_files("metrics.json"),
     output:
         f"{FIGURES}/fluid_gradient_sensitivity.png",
     log:

@@ -106,7 +106,7 @@ rule paper_numbers:
         convergence=expand(f"{RUNS}/structure/{{case}}/convergence.csv", case=STRUCTURE),
         run_info=first_history_run_info(),
         fluid=fluid_metrics(),
-        gradient=[f"{RUNS}/fluid/{s}/metrics.json" for s in gradient_studies()],
+        gradient=gradient_files("metrics.json"),
         roll_scenes=[s["scene"] for s in FLUID["roll"].values()],
         tank_scenes=TANK_SCENES,
         paper_config=PAPER_CONFIG,
