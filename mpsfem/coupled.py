@@ -77,6 +77,20 @@ STEPS = (
 the coupling flowchart, Fig. 6, drawn by workflow/scripts/figure_coupling.py)."""
 
 
+def interface_residual(fluid, applied) -> float:
+    r"""Coupling residual of a structure step: the fluid's new averaged load against the
+    load the beam carried over the step that produced it,
+
+    .. math:: r_{n+1} = \frac{\lVert F_{n+1} - \tilde F_n \rVert}
+                            {\max(\lVert F_{n+1} \rVert, \lVert \tilde F_n \rVert)}
+
+    (Euclidean norms over the nodal force vector; 0 when both loads vanish). Near 0 when
+    fluid and structure agree on the interface load; between 1 and 2 for the
+    sign-alternating load of the unstable staggered exchange (module docstring)."""
+    scale = max(float(np.linalg.norm(fluid)), float(np.linalg.norm(applied)))
+    return float(np.linalg.norm(fluid - applied)) / scale if scale > 0.0 else 0.0
+
+
 class Baffle:
     """The beam's side of the interface: particles, barrier polyline, forces, clamp."""
 
@@ -97,6 +111,7 @@ class Baffle:
         self.average = PressureAverage()
         self.relaxation = scene.coupling.relaxation
         self.load = None  # the relaxed interface load of the last structure step
+        self.residual = 0.0  # interface_residual of the last structure step
 
     def rigid_state(self, t: float):
         """Nodal displacements, velocities and accelerations of the beam moving rigidly
@@ -140,6 +155,8 @@ class Baffle:
         integrator = self.part.integrator
         fluid = nodal_forces(self.beam, integrator.y, self.particles, self.average.mean())
         w = self.relaxation
+        if self.load is not None:
+            self.residual = interface_residual(fluid, self.load)
         self.load = fluid if self.load is None else w * fluid + (1.0 - w) * self.load
         force = self.load + self.weight
         prescribed, _, _ = self.rigid_state(t_next)
@@ -229,6 +246,7 @@ class CoupledRunner:
 
     def record(self, series, t: float) -> None:
         self.fluid.record(series, t)
+        series.add(t, "coupling_residual", self.baffle.residual)
         beam = self.baffle.beam
         for probe in self.scene.probes:
             if probe.kind == "beam_displacement":
