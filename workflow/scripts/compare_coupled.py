@@ -11,6 +11,10 @@ time loop (compile time apart, in its own column) and the particle counts.
 * Self-convergence: :func:`mpsfem.compare.errors` of a level's tip history against the
   finest level's on the finest's sample times (relative RMS, over the finest amplitude);
   a run that did not reach its end has none.
+* Coupling residual (:func:`mpsfem.coupled.interface_residual`, recorded by the run):
+  its median over the second roll period, :math:`T_{roll} \le t < 2 T_{roll}`, and over
+  the last, and their ratio, the growth of the residual across the run (a run made before
+  the residual was recorded has none: NaN).
 * Exact resonance: the same level run at :math:`f_1` (rule coupled_resonance) against the
   paper's frequency: the amplitudes of both and the RMS of the difference of the two
   histories over the paper run's amplitude.
@@ -82,6 +86,19 @@ def window_measures(series_path, probe: str, t_from: float) -> dict:
             "period_s": period(t[late], y[late])}
 
 
+def residual_measures(series_path, t_roll: float) -> dict:
+    """Median coupling residual over the second roll period and over the last (docstring);
+    NaN where the run did not record it."""
+    try:
+        t, r = read_series(series_path, "coupling_residual")
+    except KeyError:
+        return {"residual_early": float("nan"), "residual_late": float("nan")}
+    early = (t >= t_roll - 1e-12) & (t < 2.0 * t_roll)
+    late = t >= t[-1] - t_roll
+    return {"residual_early": float(np.median(r[early])) if early.any() else float("nan"),
+            "residual_late": float(np.median(r[late]))}
+
+
 def level_row(series_path, info_path, frequency: float) -> dict:
     """What the comparison reads from one run."""
     info = run_info(info_path)
@@ -96,6 +113,7 @@ def level_row(series_path, info_path, frequency: float) -> dict:
     for probe in probes:
         m = window_measures(series_path, probe, 1.0 / frequency)
         row[f"{probe}_amplitude_mm"], row[f"{probe}_period_s"] = m["amplitude_mm"], m["period_s"]
+    row.update(residual_measures(series_path, 1.0 / frequency))
     return row
 
 
@@ -223,6 +241,11 @@ for _, row in table.iterrows():
                    "note": f"roll period {1 / f_paper:.4g} s"})
     report.append({"metric": f"time-loop wall time [s], {at}", "value": row['wall_s'],
                    "note": f"compile {row['compile_s']:.1f} s apart"})
+    if np.isfinite(row["residual_early"]):
+        report.append({"metric": f"coupling residual, median of the last roll period, {at}",
+                       "value": row["residual_late"],
+                       "note": f"{row['residual_early']:.3g} over the second; growth x "
+                               f"{row['residual_late'] / row['residual_early']:.3g}"})
     if np.isfinite(row["e_rms"]):
         report.append({"metric": f"self-convergence RMS error of the tip, {at}",
                        "value": row['e_rms'], "note": f"against l0 {finest['l0'] * 1e3:g} mm"})
@@ -243,6 +266,8 @@ write_metrics(
     wall_s=float(finest["wall_s"]), compile_s=float(finest["compile_s"]),
     fluid_particles=int(finest["fluid_particles"]), particles=int(finest["particles"]),
     status=finest["status"], message=finest["message"], end=float(finest["end"]),
+    **{key: float(finest[key]) if np.isfinite(finest[key]) else None
+       for key in ("residual_early", "residual_late")},
     stopped_at_t=None if finest["status"] == "ok" else float(finest["stopped_at_t"]),
     l0=float(finest["l0"]), dt=float(finest["dt"]), structure_dt=float(finest["structure_dt"]),
     roll_frequency_hz=f_paper, roll_amplitude_deg=scene.motion.amplitude_deg,

@@ -231,6 +231,22 @@ for path in snakemake.input.coupled:
     particles = m.get("fluid_particles")
     macros[f"CoupledParticles{suffix}"] = f"{particles:,}" if particles else NOT_AVAILABLE
     macros[f"CoupledStatus{suffix}"] = tex(m.get("status", "unknown"))
+    macros[f"CoupledAddedMass{suffix}"] = fixed(m["added_mass"]["ratio"], ".3g")
+    for key, name in (("residual_early", "ResidualEarly"), ("residual_late", "ResidualLate")):
+        macros[f"Coupled{name}{suffix}"] = fixed(m.get(key), ".2g")
+    coarse = [level for level in m["levels"][:-1] if level["e_rms"] is not None]
+    macros[f"CoupledSelfError{suffix}"] = (
+        spoken_list([f"{percent(level['e_rms'])}\,\% at {1e3 * level['l0']:g}~mm"
+                     for level in coarse]) if coarse else NOT_AVAILABLE)
+    macros[f"CoupledLevelWalls{suffix}"] = spoken_list(
+        [f"{fixed(level['wall_s'], '.0f')}" for level in m["levels"]])
+    macros[f"CoupledLevelSpacings{suffix}"] = spoken_list(
+        [f"{1e3 * level['l0']:g}" for level in m["levels"]])
+    r = m["resonance"]
+    macros[f"CoupledResonanceFrequency{suffix}"] = fixed(r["frequency_hz"], ".4f")
+    macros[f"CoupledResonanceLzero{suffix}"] = f"{1e3 * r['l0']:g}"
+    macros[f"CoupledResonanceChange{suffix}"] = percent(r["amplitude_change"], "+.2g")
+    macros[f"CoupledResonanceDifference{suffix}"] = percent(r["rms_difference"])
 
 Path(snakemake.output[0]).write_text("\n".join(macro_lines(macros, "paper_numbers.py")) + "\n")
 log.info("wrote %d macros", len(macros))
