@@ -78,17 +78,16 @@ the coupling flowchart, Fig. 6, drawn by workflow/scripts/figure_coupling.py).""
 
 
 def interface_residual(fluid, applied) -> float:
-    r"""Coupling residual of a structure step: the fluid's new averaged load against the
-    load the beam carried over the step that produced it,
+    r"""Coupling residual of a structure step: the mismatch between the fluid's new
+    averaged load and the load the beam carried over the step that produced it,
 
-    .. math:: r_{n+1} = \frac{\lVert F_{n+1} - \tilde F_n \rVert}
-                            {\max(\lVert F_{n+1} \rVert, \lVert \tilde F_n \rVert)}
+    .. math:: r_{n+1} = \lVert F_{n+1} - \tilde F_n \rVert
 
-    (Euclidean norms over the nodal force vector; 0 when both loads vanish). Near 0 when
-    fluid and structure agree on the interface load; between 1 and 2 for the
-    sign-alternating load of the unstable staggered exchange (module docstring)."""
-    scale = max(float(np.linalg.norm(fluid)), float(np.linalg.norm(applied)))
-    return float(np.linalg.norm(fluid - applied)) / scale if scale > 0.0 else 0.0
+    (Euclidean norm over the nodal force vector, N per metre of depth). Compared with
+    :math:`\lVert \tilde F_n \rVert` (recorded beside it as ``interface_load``) it is small
+    when fluid and structure agree on the interface load; the sign-alternating load of the
+    unstable staggered exchange (module docstring) makes it grow from step to step."""
+    return float(np.linalg.norm(fluid - applied))
 
 
 class Baffle:
@@ -112,6 +111,7 @@ class Baffle:
         self.relaxation = scene.coupling.relaxation
         self.load = None  # the relaxed interface load of the last structure step
         self.residual = 0.0  # interface_residual of the last structure step
+        self.carried = 0.0  # norm of the load the beam carried over that step
 
     def rigid_state(self, t: float):
         """Nodal displacements, velocities and accelerations of the beam moving rigidly
@@ -157,6 +157,7 @@ class Baffle:
         w = self.relaxation
         if self.load is not None:
             self.residual = interface_residual(fluid, self.load)
+            self.carried = float(np.linalg.norm(self.load))
         self.load = fluid if self.load is None else w * fluid + (1.0 - w) * self.load
         force = self.load + self.weight
         prescribed, _, _ = self.rigid_state(t_next)
@@ -247,6 +248,7 @@ class CoupledRunner:
     def record(self, series, t: float) -> None:
         self.fluid.record(series, t)
         series.add(t, "coupling_residual", self.baffle.residual)
+        series.add(t, "interface_load", self.baffle.carried)
         beam = self.baffle.beam
         for probe in self.scene.probes:
             if probe.kind == "beam_displacement":

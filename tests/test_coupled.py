@@ -52,8 +52,8 @@ def test_one_sided_still_water_bends_the_wall_by_the_static_deflection(tmp_path)
     relaxed coupling omega = 0.15 as the scene sets). The wall stands 2 l0 above the water
     (the scene says why), so the closed form is that of h < L, not q0 L^4 / (30 E I).
     Settled, fluid and beam agree on the load: the coupling residual
-    (mpsfem.coupled.interface_residual) stays below 0.1 over the last 0.3 s (measured:
-    at most 0.042, the pressure noise)."""
+    (mpsfem.coupled.interface_residual) stays below 0.1 of the load the beam carries over
+    the last 0.3 s (measured: at most 0.044, the pressure noise)."""
     scene = load_scene(ONE_SIDED)
     info = run_scene(scene, tmp_path, None)
     assert info["status"] == "ok"
@@ -61,7 +61,9 @@ def test_one_sided_still_water_bends_the_wall_by_the_static_deflection(tmp_path)
     late = t > t[-1] - 0.3
     assert tip[late].mean() == pytest.approx(static_tip(scene), rel=0.03)
     t, residual = read_series(tmp_path / "timeseries.csv", "coupling_residual")
-    assert residual[t > t[-1] - 0.3].max() < 0.1
+    _, load = read_series(tmp_path / "timeseries.csv", "interface_load")
+    late = t > t[-1] - 0.3
+    assert (residual[late] / load[late]).max() < 0.1
     _, count = read_series(tmp_path / "timeseries.csv", "count")
     assert count[-1] == count[0]
 
@@ -71,8 +73,8 @@ def test_plain_weak_coupling_diverges_for_a_wall_lighter_than_its_added_mass(tmp
     """The seed paper's unrelaxed exchange on the same wall (added mass about 6 times its
     own): the load alternates in sign and grows until a guard stops the run (measured:
     t = 0.29 s); the reason the cases relax the interface load (mpsfem.coupled). The
-    alternating load shows in the coupling residual, above 0.5 in the last 0.1 s before
-    the stop (measured: up to 1.07; a load that flips sign gives 1 to 2)."""
+    coupling residual grows with it: its largest value in the last 0.1 s before the stop
+    is more than three times that of t = 0.02-0.1 s (measured: 148 against 26 N/m)."""
     from mpsfem.guards import RunStopped
 
     scene = load_scene(ONE_SIDED, ["coupling.relaxation=1.0"])
@@ -81,7 +83,8 @@ def test_plain_weak_coupling_diverges_for_a_wall_lighter_than_its_added_mass(tmp
     info = json.loads((tmp_path / "run.json").read_text())
     assert info["status"] == "unstable" and info["stopped_at_t"] < 0.5
     t, residual = read_series(tmp_path / "timeseries.csv", "coupling_residual")
-    assert residual[t > t[-1] - 0.1].max() > 0.5
+    early = (t > 0.02) & (t < 0.1)
+    assert residual[t > t[-1] - 0.1].max() > 3.0 * residual[early].max()
 
 
 EIGHT_MM = ["fluid.l0=0.008", "fluid.dt=8e-4", "structure.dt=8e-3", "time.end=1.2",
@@ -114,15 +117,3 @@ def test_stiff_baffle_stays_stable_and_acts_as_a_rigid_wall(tmp_path, stiffer):
     assert stiff < 3.0 * flexible / stiffer
     assert np.sqrt(np.mean((eta - eta_rigid) ** 2)) < 0.25 * 0.008
     assert abs(eta - eta_rigid).max() < 0.008
-
-
-def test_interface_residual_measures_the_load_change_against_the_larger_load():
-    """r = ||F_new - F_applied|| / max(||F_new||, ||F_applied||): 0 for equal loads and
-    for no load at all, 2 for a load that flips sign, 1/2 for a load that halves."""
-    from mpsfem.coupled import interface_residual
-
-    f = np.array([3.0, -4.0, 0.5])
-    assert interface_residual(f, f) == 0.0
-    assert interface_residual(np.zeros(3), np.zeros(3)) == 0.0
-    assert interface_residual(-f, f) == pytest.approx(2.0)
-    assert interface_residual(0.5 * f, f) == pytest.approx(0.5)

@@ -11,10 +11,11 @@ time loop (compile time apart, in its own column) and the particle counts.
 * Self-convergence: :func:`mpsfem.compare.errors` of a level's tip history against the
   finest level's on the finest's sample times (relative RMS, over the finest amplitude);
   a run that did not reach its end has none.
-* Coupling residual (:func:`mpsfem.coupled.interface_residual`, recorded by the run):
-  its median over the second roll period, :math:`T_{roll} \le t < 2 T_{roll}`, and over
-  the last, and their ratio, the growth of the residual across the run (a run made before
-  the residual was recorded has none: NaN).
+* Coupling residual (:func:`mpsfem.coupled.interface_residual`, recorded by the run with
+  the norm of the load the beam carried, ``interface_load``): the median of each over the
+  second roll period, :math:`T_{roll} \le t < 2 T_{roll}`, and over the last; reported
+  as the residual over the load in each window and the growth of the residual from the
+  first window to the last (a run made before the residual was recorded has none: NaN).
 * Exact resonance: the same level run at :math:`f_1` (rule coupled_resonance) against the
   paper's frequency: the amplitudes of both and the RMS of the difference of the two
   histories over the paper run's amplitude.
@@ -87,16 +88,20 @@ def window_measures(series_path, probe: str, t_from: float) -> dict:
 
 
 def residual_measures(series_path, t_roll: float) -> dict:
-    """Median coupling residual over the second roll period and over the last (docstring);
-    NaN where the run did not record it."""
+    """Median coupling residual and carried load over the second roll period and over the
+    last (docstring); NaN where the run did not record them."""
     try:
         t, r = read_series(series_path, "coupling_residual")
+        _, load = read_series(series_path, "interface_load")
     except KeyError:
-        return {"residual_early": float("nan"), "residual_late": float("nan")}
-    early = (t >= t_roll - 1e-12) & (t < 2.0 * t_roll)
-    late = t >= t[-1] - t_roll
-    return {"residual_early": float(np.median(r[early])) if early.any() else float("nan"),
-            "residual_late": float(np.median(r[late]))}
+        return {key: float("nan") for key in
+                ("residual_early", "residual_late", "load_early", "load_late")}
+    windows = {"early": (t >= t_roll - 1e-12) & (t < 2.0 * t_roll), "late": t >= t[-1] - t_roll}
+    out = {}
+    for name, inside in windows.items():
+        out[f"residual_{name}"] = float(np.median(r[inside])) if inside.any() else float("nan")
+        out[f"load_{name}"] = float(np.median(load[inside])) if inside.any() else float("nan")
+    return out
 
 
 def level_row(series_path, info_path, frequency: float) -> dict:
@@ -242,10 +247,12 @@ for _, row in table.iterrows():
     report.append({"metric": f"time-loop wall time [s], {at}", "value": row['wall_s'],
                    "note": f"compile {row['compile_s']:.1f} s apart"})
     if np.isfinite(row["residual_early"]):
-        report.append({"metric": f"coupling residual, median of the last roll period, {at}",
-                       "value": row["residual_late"],
-                       "note": f"{row['residual_early']:.3g} over the second; growth x "
-                               f"{row['residual_late'] / row['residual_early']:.3g}"})
+        report.append({"metric": f"coupling residual over the carried load, last roll "
+                                 f"period, {at}",
+                       "value": row["residual_late"] / row["load_late"],
+                       "note": f"{row['residual_early'] / row['load_early']:.3g} over the "
+                               f"second; residual growth x "
+                               f"{row['residual_late'] / row['residual_early']:.3g} (medians)"})
     if np.isfinite(row["e_rms"]):
         report.append({"metric": f"self-convergence RMS error of the tip, {at}",
                        "value": row['e_rms'], "note": f"against l0 {finest['l0'] * 1e3:g} mm"})
@@ -267,7 +274,7 @@ write_metrics(
     fluid_particles=int(finest["fluid_particles"]), particles=int(finest["particles"]),
     status=finest["status"], message=finest["message"], end=float(finest["end"]),
     **{key: float(finest[key]) if np.isfinite(finest[key]) else None
-       for key in ("residual_early", "residual_late")},
+       for key in ("residual_early", "residual_late", "load_early", "load_late")},
     stopped_at_t=None if finest["status"] == "ok" else float(finest["stopped_at_t"]),
     l0=float(finest["l0"]), dt=float(finest["dt"]), structure_dt=float(finest["structure_dt"]),
     roll_frequency_hz=f_paper, roll_amplitude_deg=scene.motion.amplitude_deg,

@@ -232,8 +232,13 @@ for path in snakemake.input.coupled:
     macros[f"CoupledParticles{suffix}"] = f"{particles:,}" if particles else NOT_AVAILABLE
     macros[f"CoupledStatus{suffix}"] = tex(m.get("status", "unknown"))
     macros[f"CoupledAddedMass{suffix}"] = fixed(m["added_mass"]["ratio"], ".3g")
-    for key, name in (("residual_early", "ResidualEarly"), ("residual_late", "ResidualLate")):
-        macros[f"Coupled{name}{suffix}"] = fixed(m.get(key), ".2g")
+    for window, name in (("early", "ResidualEarly"), ("late", "ResidualLate")):
+        residual, load = m.get(f"residual_{window}"), m.get(f"load_{window}")
+        macros[f"Coupled{name}{suffix}"] = fixed(residual / load if residual is not None
+                                                 and load else None, ".2g")
+    growth = (m["residual_late"] / m["residual_early"]
+              if m.get("residual_early") and m.get("residual_late") is not None else None)
+    macros[f"CoupledResidualGrowth{suffix}"] = fixed(growth, ".2g")
     coarse = [level for level in m["levels"][:-1] if level["e_rms"] is not None]
     macros[f"CoupledSelfError{suffix}"] = (
         spoken_list([f"{percent(level['e_rms'])}\,\% at {1e3 * level['l0']:g}~mm"
