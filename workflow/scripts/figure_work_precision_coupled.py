@@ -42,6 +42,8 @@ ax_e.set_title("error against run time", fontsize=9)
 ax_w.set_xlabel("particle spacing l0 [mm]")
 ax_w.set_ylabel("wall time of the time loop [s]")
 ax_w.set_title(f"run time; compile / cache load apart: median {compile_s:.1f} s", fontsize=9)
+spacings = sorted({1e3 * float(l0) for table in tables.values() for l0 in table.l0})
+ax_w.set_xticks(spacings, [f"{v:g}" for v in spacings])  # the levels run, log axis
 for ax in (ax_e, ax_w):
     ax.xaxis.set_minor_formatter(NullFormatter())
     if ax.get_legend_handles_labels()[0]:
