@@ -141,10 +141,10 @@ fluid:
 # elements is the scene's at every level. The fluid block is re-made on each level's
 # lattice (depth: the nearest whole number of l0: 56, 56, 58 mm for 57.4 mm; 112, 116, 114
 # mm for 114.8 mm). The figures show the finest level; the self-convergence error is
-# against it. Wall times at 2 mm, one numba thread beside another run on this 2-core
-# machine: Case 1 3,631 s (25,000 steps, 12,696 particles, 145 ms/step), Case 3 2,792 s
-# (stopped by its guard at 4.16 s); Case 2 (about 20,000 particles) about 2 h, not
-# finished yet. The 4 mm levels take 5-9 min, the 8 mm ones 1-1.5 min.
+# against it. Wall times (time loop, 2 numba threads, session 6): Case 1 35 / 353 / 1,490 s
+# (4 mm: one thread beside other runs, session 5), Case 2 55 / 387 / 3,813 s (2 mm: a CI
+# run beside it for 20 min), Case 3 31 / 198 s and, at 2 mm, 729 s until its Courant guard
+# stopped it at t = 2.87 s. The exact-resonance runs (4 mm) 190-390 s each.
 coupled:
   tank: [0.609, 0.3445]
   k: 10
