@@ -43,8 +43,11 @@ for ax, probe in zip(axes[:, 0], probes):
                 transform=ax.transAxes, ha="right", va="bottom", fontsize=7, color="0.35")
     ax.set_ylabel(f"{probe} [mm]")
     measures = m["probes"][probe]
-    ax.set_title(f"{probe}: amplitude {measures['amplitude_mm']:.3g} mm, period "
-                 f"{measures['period_s']:.3g} s (finest level, t >= 1/f)", fontsize=8)
+    period = measures["period_s"]
+    period = (f"{period:.3g} s" if np.isfinite(period)
+              else "n/a (fewer than two upward crossings)")
+    ax.set_title(f"{probe}: amplitude {measures['amplitude_mm']:.3g} mm, period {period} "
+                 "(finest level, t >= 1/f)", fontsize=8)
     twin = ax.twinx()
     motion = scene.motion
     t_all = np.linspace(0.0, m["end"], 500)
