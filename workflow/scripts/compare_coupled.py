@@ -89,19 +89,21 @@ def window_measures(series_path, probe: str, t_from: float) -> dict:
 
 def residual_measures(series_path, t_roll: float) -> dict:
     """Median coupling residual and carried load over the second roll period and over the
-    last (docstring); NaN where the run did not record them."""
+    last (docstring), and from them the residual over the load in each window and the
+    residual's growth; NaN where the run did not record them."""
+    keys = ("residual_over_load_second", "residual_over_load_last", "residual_growth")
     try:
         t, r = read_series(series_path, "coupling_residual")
         _, load = read_series(series_path, "interface_load")
     except KeyError:
-        return {key: float("nan") for key in
-                ("residual_early", "residual_late", "load_early", "load_late")}
-    windows = {"early": (t >= t_roll - 1e-12) & (t < 2.0 * t_roll), "late": t >= t[-1] - t_roll}
-    out = {}
-    for name, inside in windows.items():
-        out[f"residual_{name}"] = float(np.median(r[inside])) if inside.any() else float("nan")
-        out[f"load_{name}"] = float(np.median(load[inside])) if inside.any() else float("nan")
-    return out
+        return dict.fromkeys(keys, float("nan"))
+    second = (t >= t_roll - 1e-12) & (t < 2.0 * t_roll)
+    last = t >= t[-1] - t_roll
+    if not second.any():
+        return dict.fromkeys(keys, float("nan"))
+    early, late = float(np.median(r[second])), float(np.median(r[last]))
+    return dict(zip(keys, (early / float(np.median(load[second])),
+                           late / float(np.median(load[last])), late / early)))
 
 
 def level_row(series_path, info_path, frequency: float) -> dict:
@@ -246,13 +248,12 @@ for _, row in table.iterrows():
                    "note": f"roll period {1 / f_paper:.4g} s"})
     report.append({"metric": f"time-loop wall time [s], {at}", "value": row['wall_s'],
                    "note": f"compile {row['compile_s']:.1f} s apart"})
-    if np.isfinite(row["residual_early"]):
+    if np.isfinite(row["residual_growth"]):
         report.append({"metric": f"coupling residual over the carried load, last roll "
                                  f"period, {at}",
-                       "value": row["residual_late"] / row["load_late"],
-                       "note": f"{row['residual_early'] / row['load_early']:.3g} over the "
-                               f"second; residual growth x "
-                               f"{row['residual_late'] / row['residual_early']:.3g} (medians)"})
+                       "value": row["residual_over_load_last"],
+                       "note": f"{row['residual_over_load_second']:.3g} over the second; "
+                               f"residual growth x {row['residual_growth']:.3g} (medians)"})
     if np.isfinite(row["e_rms"]):
         report.append({"metric": f"self-convergence RMS error of the tip, {at}",
                        "value": row['e_rms'], "note": f"against l0 {finest['l0'] * 1e3:g} mm"})
@@ -274,7 +275,7 @@ write_metrics(
     fluid_particles=int(finest["fluid_particles"]), particles=int(finest["particles"]),
     status=finest["status"], message=finest["message"], end=float(finest["end"]),
     **{key: float(finest[key]) if np.isfinite(finest[key]) else None
-       for key in ("residual_early", "residual_late", "load_early", "load_late")},
+       for key in ("residual_over_load_second", "residual_over_load_last", "residual_growth")},
     stopped_at_t=None if finest["status"] == "ok" else float(finest["stopped_at_t"]),
     l0=float(finest["l0"]), dt=float(finest["dt"]), structure_dt=float(finest["structure_dt"]),
     roll_frequency_hz=f_paper, roll_amplitude_deg=scene.motion.amplitude_deg,

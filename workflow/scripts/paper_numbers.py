@@ -232,16 +232,13 @@ for path in snakemake.input.coupled:
     macros[f"CoupledParticles{suffix}"] = f"{particles:,}" if particles else NOT_AVAILABLE
     macros[f"CoupledStatus{suffix}"] = tex(m.get("status", "unknown"))
     macros[f"CoupledAddedMass{suffix}"] = fixed(m["added_mass"]["ratio"], ".3g")
-    for window, name in (("early", "ResidualEarly"), ("late", "ResidualLate")):
-        residual, load = m.get(f"residual_{window}"), m.get(f"load_{window}")
-        macros[f"Coupled{name}{suffix}"] = fixed(residual / load if residual is not None
-                                                 and load else None, ".2g")
-    growth = (m["residual_late"] / m["residual_early"]
-              if m.get("residual_early") and m.get("residual_late") is not None else None)
-    macros[f"CoupledResidualGrowth{suffix}"] = fixed(growth, ".2g")
+    for key, name in (("residual_over_load_second", "ResidualEarly"),
+                      ("residual_over_load_last", "ResidualLate"),
+                      ("residual_growth", "ResidualGrowth")):
+        macros[f"Coupled{name}{suffix}"] = fixed(m.get(key), ".2g")
     coarse = [level for level in m["levels"][:-1] if level["e_rms"] is not None]
     macros[f"CoupledSelfError{suffix}"] = (
-        spoken_list([f"{percent(level['e_rms'])}\,\% at {1e3 * level['l0']:g}~mm"
+        spoken_list([rf"{percent(level['e_rms'])}\,\% at {1e3 * level['l0']:g}~mm"
                      for level in coarse]) if coarse else NOT_AVAILABLE)
     macros[f"CoupledLevelWalls{suffix}"] = spoken_list(
         [f"{fixed(level['wall_s'], '.0f')}" for level in m["levels"]])
