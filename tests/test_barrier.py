@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from mpsfem.fluid import neighbours
-from mpsfem.fluid.barrier import count_crossings, near_segments, split_pairs, without_tip
+from mpsfem.fluid.barrier import count_crossings, cut_pairs, near_segments, without_tip
 from mpsfem.fluid.settings import FLUID
 
 
@@ -29,39 +29,44 @@ def scene(seed, n=400):
     return x, y, kind, bx, by, structure, l0
 
 
+def cut(x, y, nb, bx, by, structure, radius):
+    """The list cut in place (a copy of nb's arrays): (offsets, split, end, j, h_start, h_end)."""
+    seg_off, seg = near_segments(x, y, bx, by, radius)
+    split, j = nb.split.copy(), nb.j.copy()
+    end, h_start, h_end = cut_pairs(x, y, nb.offsets, split, j, bx, by, seg_off, seg, structure)
+    return nb.offsets, split, end, j, h_start, h_end
+
+
 @pytest.mark.parametrize("seed", [0, 1])
-def test_split_pairs_matches_brute_force(seed):
+def test_cut_pairs_matches_brute_force(seed):
     x, y, kind, bx, by, structure, l0 = scene(seed)
     nb = neighbours.build(x, y, kind, 4.0 * l0, 2.1 * l0)
-    seg_off, seg = near_segments(x, y, bx, by, 4.0 * l0)
-    off, split, j, h_off, h_j = split_pairs(x, y, nb.offsets, nb.split, nb.j, bx, by, seg_off,
-                                            seg, structure)
+    off, split, end, j, h_start, h_end = cut(x, y, nb, bx, by, structure, 4.0 * l0)
     segments = [((bx[s], by[s]), (bx[s + 1], by[s + 1])) for s in range(bx.size - 1)]
     removed = 0
     for i in range(x.size):
         row = nb.j[nb.offsets[i]:nb.offsets[i + 1]]
-        small = set(nb.j[nb.offsets[i]:nb.split[i]])
+        small = list(nb.j[nb.offsets[i]:nb.split[i]])
         visible = [k for k in row if not any(crosses_twin((x[i], y[i]), (x[k], y[k]), a, b)
                                              for a, b in segments)]
-        hidden = [k for k in row if k not in visible and structure[k] and k in small]
+        hidden = [k for k in small if k not in visible and structure[k]]
         removed += len(row) - len(visible)
-        assert list(j[off[i]:off[i + 1]]) == visible
-        assert set(j[off[i]:split[i]]) == small & set(visible)
-        assert list(h_j[h_off[i]:h_off[i + 1]]) == hidden
+        assert list(j[off[i]:end[i]]) == visible  # in the search's order
+        assert list(j[off[i]:split[i]]) == [k for k in small if k in visible]
+        assert list(j[h_start[i]:h_end[i]]) == hidden
     assert removed > 100  # the barrier really cuts pairs
 
 
 def test_pairs_on_one_side_are_untouched_and_symmetric():
     x, y, kind, bx, by, structure, l0 = scene(3)
     nb = neighbours.build(x, y, kind, 4.0 * l0, 2.1 * l0)
-    seg_off, seg = near_segments(x, y, bx, by, 4.0 * l0)
-    off, split, j, _, _ = split_pairs(x, y, nb.offsets, nb.split, nb.j, bx, by, seg_off, seg,
-                                      structure)
-    pairs = {(i, int(k)) for i in range(x.size) for k in j[off[i]:off[i + 1]]}
+    off, split, end, j, h_start, h_end = cut(x, y, nb, bx, by, structure, 4.0 * l0)
+    pairs = {(i, int(k)) for i in range(x.size) for k in j[off[i]:end[i]]}
     assert all((k, i) in pairs for i, k in pairs)  # the cut list stays symmetric
-    far = x < 5.0  # far from the barrier (x >= 8.5): rows unchanged
+    far = x < 5.0  # far from the barrier (x >= 8.5): rows unchanged, no hidden pair
     for i in np.flatnonzero(far):
-        assert list(j[off[i]:off[i + 1]]) == list(nb.j[nb.offsets[i]:nb.offsets[i + 1]])
+        assert list(j[off[i]:end[i]]) == list(nb.j[nb.offsets[i]:nb.offsets[i + 1]])
+        assert split[i] == nb.split[i] and h_end[i] == h_start[i]
 
 
 def test_count_crossings():

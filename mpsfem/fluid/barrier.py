@@ -86,55 +86,51 @@ def _pair_crosses(x, y, i, k, bx, by, seg_off, seg):
 
 
 @numba.njit(cache=True)
-def split_pairs(x, y, offsets, split, j, bx, by, seg_off, seg, structure):
-    """Remove barrier-crossing pairs from a partitioned CSR neighbour list.
+def cut_pairs(x, y, offsets, split, j, bx, by, seg_off, seg, structure):
+    """Remove barrier-crossing pairs from a partitioned CSR neighbour list, in place.
 
-    Returns the visible list (offsets, split, j) with each row's small-radius part still
-    first, and a hidden list (h_offsets, h_j) of the removed pairs whose far particle is
-    a structure particle (``structure[k]``), within the small-radius part only (they count
-    in the number density).
+    Only the rows with a barrier segment near them (``seg_off``) are touched: their
+    visible pairs are moved to the front of the row in their order, small-radius part
+    first, and ``split[i]`` is moved to the end of that part. The removed pairs whose far
+    particle is a structure particle (``structure[k]``), within the small-radius part
+    only (they count in the number density), are written right after the visible ones.
+    Returns ``end`` (row i's visible pairs are ``j[offsets[i]:end[i]]``) and the hidden
+    list's (h_start, h_end) over the same ``j``, empty for the untouched rows. Rebuilding
+    the whole list instead cost 3.6-6 ms a step at l0 = 2 mm in Case 1 (one thread,
+    540,000 pairs), for the few hundred rows the barrier reaches.
     """
     n = offsets.size - 1
-    keep = np.ones(j.size, np.bool_)
-    hidden = np.zeros(j.size, np.bool_)
+    end = offsets[1:].copy()
+    h_start = np.zeros(n, np.int64)
+    h_end = np.zeros(n, np.int64)
+    buf = np.empty(0, j.dtype)
     for i in range(n):
         if seg_off[i + 1] == seg_off[i]:
             continue
-        for q in range(offsets[i], offsets[i + 1]):
+        a, b, s_old = offsets[i], offsets[i + 1], split[i]
+        if buf.size < b - a:
+            buf = np.empty(b - a, j.dtype)
+        w = a
+        s_new = b
+        nh = 0
+        for q in range(a, b):
+            if q == s_old:
+                s_new = w
             k = j[q]
             if _pair_crosses(x, y, i, k, bx, by, seg_off, seg):
-                keep[q] = False
-                hidden[q] = structure[k] and q < split[i]
-    new_offsets = np.zeros(n + 1, np.int64)
-    new_split = np.zeros(n, np.int64)
-    h_offsets = np.zeros(n + 1, np.int64)
-    for i in range(n):
-        small = 0
-        total = 0
-        h = 0
-        for q in range(offsets[i], offsets[i + 1]):
-            if keep[q]:
-                total += 1
-                if q < split[i]:
-                    small += 1
-            elif hidden[q]:
-                h += 1
-        new_offsets[i + 1] = new_offsets[i] + total
-        new_split[i] = new_offsets[i] + small
-        h_offsets[i + 1] = h_offsets[i] + h
-    new_j = np.empty(new_offsets[n], j.dtype)
-    h_j = np.empty(h_offsets[n], j.dtype)
-    for i in range(n):
-        a = new_offsets[i]
-        b = h_offsets[i]
-        for q in range(offsets[i], offsets[i + 1]):
-            if keep[q]:
-                new_j[a] = j[q]
-                a += 1
-            elif hidden[q]:
-                h_j[b] = j[q]
-                b += 1
-    return new_offsets, new_split, new_j, h_offsets, h_j
+                if q < s_old and structure[k]:
+                    buf[nh] = k
+                    nh += 1
+            else:
+                j[w] = k  # w <= q: never overwrites a pair still to be read
+                w += 1
+        split[i] = min(s_new, w)
+        end[i] = w
+        h_start[i] = w
+        for t in range(nh):
+            j[w + t] = buf[t]
+        h_end[i] = w + nh
+    return end, h_start, h_end
 
 
 def without_tip(bx, by, length):

@@ -50,6 +50,8 @@ class Neighbours:
     particles cell by cell (row-major cells of side r / CELLS_PER_RADIUS, ascending index
     within a cell): a spatially coherent numbering, whatever the particle indices, for
     the PPE unknowns (``pressure.unknowns``) or for re-sorting the particle arrays.
+    ``end``, when given, ends each row before ``offsets[i + 1]`` (a list cut in place by
+    ``barrier.cut_pairs``: row i is then ``j[offsets[i]:end[i]]``).
     """
 
     offsets: np.ndarray
@@ -58,6 +60,7 @@ class Neighbours:
     r: float
     r_small: float
     order: np.ndarray = None
+    end: np.ndarray = None
 
     @property
     def small(self):
@@ -68,12 +71,17 @@ class Neighbours:
     @property
     def large(self):
         """(start, end, j) of the full rows within ``r``."""
-        return self.offsets[:-1], self.offsets[1:], self.j
+        return self.offsets[:-1], self.row_end, self.j
+
+    @property
+    def row_end(self):
+        """End of each full row: ``end``, or ``offsets[1:]`` for an uncut list."""
+        return self.offsets[1:] if self.end is None else self.end
 
     @property
     def size(self):
-        """Number of stored (i, j) pairs."""
-        return int(self.offsets[-1])
+        """Number of (i, j) pairs in the rows."""
+        return int(np.sum(self.row_end - self.offsets[:-1]))
 
 
 def build(x, y, kind, r, r_small=None, dummy_rows=False):

@@ -94,7 +94,7 @@ import numpy as np
 from ..guards import RunStopped
 from ..scene import FluidSpec
 from . import neighbours, operators, pressure, surface
-from .barrier import count_crossings, near_segments, split_pairs, without_tip
+from .barrier import count_crossings, cut_pairs, near_segments, without_tip
 from .collision import collide
 from .particles import Particles
 from .settings import (COLLISION_RESTITUTION, DIM, DUMMY, FLUID, GRADIENT_CORRECTION_FLOOR,
@@ -247,12 +247,11 @@ class FluidSolver:
         q, r = self.particles, self.radii
         bx, by = self.barrier()
         seg_off, seg = near_segments(q.x, q.y, bx, by, r.large + r.skin)
-        offsets, split, j, h_off, h_j = split_pairs(q.x, q.y, nbr.offsets, nbr.split,
-                                                            nbr.j, bx, by, seg_off, seg,
-                                                            q.driven)
-        self.hidden = (h_off[:-1], h_off[1:], h_j)
-        return neighbours.Neighbours(offsets=offsets, split=split, j=j, r=nbr.r,
-                                     r_small=nbr.r_small, order=nbr.order)
+        end, h_start, h_end = cut_pairs(q.x, q.y, nbr.offsets, nbr.split, nbr.j, bx, by,
+                                        seg_off, seg, q.driven)
+        self.hidden = (h_start, h_end, nbr.j)
+        return neighbours.Neighbours(offsets=nbr.offsets, split=nbr.split, j=nbr.j, r=nbr.r,
+                                     r_small=nbr.r_small, order=nbr.order, end=end)
 
     def _number_density(self) -> np.ndarray:
         """n_i over the visible neighbours, plus the structure particles behind a barrier."""
