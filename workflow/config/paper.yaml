@@ -180,7 +180,10 @@ coupled:
       depth: 0.0574
       probes: [tip_x, middle_x]
       figures: {displacement: fig12_case3_displacement, snapshots: fig13_case3_snapshots}
-      levels: {l0: [0.008, 0.004, 0.002], dt: [8.0e-4, 4.0e-4, 2.0e-4]}
+      # 2 mm at dt = 1e-4 s (structure 1e-3 s with k = 10), not the paper's 2e-4: at 2e-4
+      # its Courant guard (0.3) stopped the run at t = 2.87 s, one particle at 3.1 m/s in
+      # the run-up at the right wall (session 6); the guard stays as it is.
+      levels: {l0: [0.008, 0.004, 0.002], dt: [8.0e-4, 4.0e-4, 1.0e-4]}
       end: 5.0
       resonance_l0: 0.004
       reference: {folder: data/reference/case3, rms: 0.3, period: 0.1}
