@@ -19,7 +19,7 @@ import time
 from pathlib import Path
 
 from .guards import GUARDS, RunStopped
-from .outputs import TimeSeries, write_run_json
+from .outputs import TimeSeries, git_commit, write_run_json
 from .scene import Scene
 
 
@@ -61,7 +61,7 @@ def run_scene(scene: Scene, out_dir: str | Path, progress_stream=sys.stderr) -> 
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     info: dict = {"scene": scene.name, "scene_digest": scene.digest(), "parts": list(scene.parts),
-                  "status": "running", "end_time": scene.end_time}
+                  "status": "running", "end_time": scene.end_time, "git_commit": git_commit()}
     runner = make_runner(scene)
     wall = {"compile": 0.0, runner.name: 0.0, "output": 0.0}
     series = TimeSeries()

@@ -92,6 +92,17 @@ def test_unstable_run_stops_keeps_output_and_marks_status(tmp_path, monkeypatch)
     assert 0 < kept.t.max() < scene.end_time
 
 
+def test_run_json_names_the_commit_the_run_started_from(tmp_path, monkeypatch):
+    """A long run outlives commits made while it runs: run.json keeps the commit of the
+    start (the code that was imported), not the one at the time it is written."""
+    import mpsfem.outputs
+    import mpsfem.run
+    monkeypatch.setattr(mpsfem.run, "git_commit", lambda: "commit-at-start")
+    monkeypatch.setattr(mpsfem.outputs, "git_commit", lambda: "commit-at-end")
+    run_scene(load_scene(TEST1, SHORT), tmp_path, None)
+    assert json.loads((tmp_path / "run.json").read_text())["git_commit"] == "commit-at-start"
+
+
 def test_energy_growth_guard():
     class Fake:
         y = np.zeros(6)
