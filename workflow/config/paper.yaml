@@ -138,13 +138,14 @@ fluid:
 # levels l0 = 8, 4, 2 mm (2 mm: the seed paper's resolution, Table 1), the fluid dt scaled
 # with l0 (2e-4 s at 2 mm, Courant sqrt(2 g h) dt / l0 = 0.11 at every level) and the
 # structure dt = k fluid dt with the paper's k = 10 (2e-3 s at 2 mm); the number of beam
-# elements is the scene's at every level. The fluid block is re-made on each level's
+# elements is the scene's at every level (Case 3 at 2 mm: dt 1e-4 s, below). The fluid block is re-made on each level's
 # lattice (depth: the nearest whole number of l0: 56, 56, 58 mm for 57.4 mm; 112, 116, 114
 # mm for 114.8 mm). The figures show the finest level; the self-convergence error is
 # against it. Wall times (time loop, 2 numba threads, session 6): Case 1 35 / 353 / 1,490 s
 # (4 mm: one thread beside other runs, session 5), Case 2 55 / 387 / 3,813 s (2 mm: a CI
-# run beside it for 20 min), Case 3 31 / 198 s and, at 2 mm, 729 s until its Courant guard
-# stopped it at t = 2.87 s. The exact-resonance runs (4 mm) 190-390 s each.
+# run beside it for 20 min), Case 3 31 / 198 s (session 6) and, at 2 mm with dt 1e-4 s,
+# 3,498 s (session 7, a CI run beside it for 20 min). The exact-resonance runs (4 mm)
+# 190-390 s each.
 coupled:
   tank: [0.609, 0.3445]
   k: 10
