@@ -144,8 +144,8 @@ fluid:
 # against it. Wall times (time loop, 2 numba threads, session 6): Case 1 35 / 353 / 1,490 s
 # (4 mm: one thread beside other runs, session 5), Case 2 55 / 387 / 3,813 s (2 mm: a CI
 # run beside it for 20 min), Case 3 31 / 198 s (session 6) and, at 2 mm with dt 1e-4 s,
-# 3,498 s (session 7, a CI run beside it for 20 min). The exact-resonance runs (4 mm)
-# 190-390 s each.
+# 3,498 s (session 7, other runs beside it for its first 35 min). The exact-resonance
+# runs (4 mm) 190-390 s each.
 coupled:
   tank: [0.609, 0.3445]
   k: 10
