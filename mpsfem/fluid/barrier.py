@@ -95,9 +95,10 @@ def cut_pairs(x, y, offsets, split, j, bx, by, seg_off, seg, structure):
     particle is a structure particle (``structure[k]``), within the small-radius part
     only (they count in the number density), are written right after the visible ones.
     Returns ``end`` (row i's visible pairs are ``j[offsets[i]:end[i]]``) and the hidden
-    list's (h_start, h_end) over the same ``j``, empty for the untouched rows. Rebuilding
-    the whole list instead cost 3.6-6 ms a step at l0 = 2 mm in Case 1 (one thread,
-    540,000 pairs), for the few hundred rows the barrier reaches.
+    list's (h_start, h_end) over the same ``j``, empty for the untouched rows. Measured on
+    Case 1 at l0 = 2 mm (448,000 pairs, 268 rows touched; one thread, medians of 30):
+    0.47 ms a step, against 1.77 ms for rebuilding the whole list. The rows keep their
+    order, so every operator sums the same terms in the same order as with a rebuilt list.
     """
     n = offsets.size - 1
     end = offsets[1:].copy()
