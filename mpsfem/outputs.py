@@ -79,6 +79,7 @@ def write_run_json(path: Path, info: dict) -> None:
     """Write the run metadata, adding versions, machine, the command line and, unless
     ``info`` holds it (taken when the run started: a long run outlives commits made
     while it runs), the commit."""
-    info = {"git_commit": git_commit(), **info, "versions": versions(), "machine": machine(),
-            "command": " ".join(sys.argv)}
+    info = {**info, "versions": versions(), "machine": machine(), "command": " ".join(sys.argv)}
+    if "git_commit" not in info:
+        info["git_commit"] = git_commit()
     path.write_text(json.dumps(info, indent=2, sort_keys=True) + "\n")

@@ -101,9 +101,10 @@ def residual_measures(series_path, t_roll: float) -> dict:
     last = t >= t[-1] - t_roll
     if not second.any():
         return dict.fromkeys(keys, float("nan"))
-    early, late = float(np.median(r[second])), float(np.median(r[last]))
-    return dict(zip(keys, (early / float(np.median(load[second])),
-                           late / float(np.median(load[last])), late / early)))
+    early, late = np.median(r[second]), np.median(r[last])  # numpy floats: 0 / 0 is NaN
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ratios = (early / np.median(load[second]), late / np.median(load[last]), late / early)
+    return dict(zip(keys, map(float, ratios)))
 
 
 def level_row(series_path, info_path, frequency: float) -> dict:
