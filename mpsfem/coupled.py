@@ -378,7 +378,8 @@ class CoupledRunner:
         starts at t = 0 would throw a light baffle through its water in the first step)."""
         self.baffle.start()
         x, y, u, v = self.baffle.kinematics()
-        self.fluid.start(structure=(x, y, u, v), barrier=self.baffle.polyline)
+        self.fluid.start(structure=(x, y, u, v), barrier=self.baffle.polyline,
+                         faces=self.baffle.particles)
         self.index = self.fluid.solver.particles.driven.nonzero()[0]
         if self.baffle.scheme in ESTIMATED:
             self.baffle.estimate_added_mass(self.pressure_response)

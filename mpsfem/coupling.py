@@ -9,11 +9,11 @@ particles take the positions and velocities of the deformed beam
 (:func:`baffle_kinematics`). This module gives those pieces; the coupled time loop that
 calls them lives elsewhere.
 
-The baffle (:func:`baffle_particles`) is a beam of thickness :math:`t = m l_0`
-(:math:`m \ge 2`; a thinner beam is drawn two layers thick) filled with particles that, like every particle of :mod:`mpsfem.geometry`, are the centres of
-:math:`l_0` cells: :math:`n` stations along the centre line at :math:`s_i = (i + 1/2)
-l_s`, :math:`m` layers across at offsets :math:`d_k = (k + 1/2) l_0 - t/2` along the
-beam's normal. The two outer layers are the faces that carry the fluid's pressure.
+The baffle (:func:`baffle_particles`) is a beam of any thickness :math:`t > 0` whose two
+long faces the fluid sees where they are, :math:`t/2` either side of the centre line: each
+face is a wall of particles, a wall layer :math:`l_0/2` inside the face and the dummy
+layers behind it, seen by the fluid on that face's side only
+(:mod:`mpsfem.fluid.barrier`). The wall layers carry the fluid's pressure.
 
 One map from the nodal dofs to the particles serves both directions. For a particle of
 element :math:`e` at the local coordinate :math:`\xi` with offset :math:`d` (co-rotational
@@ -48,39 +48,48 @@ from dataclasses import dataclass
 import numpy as np
 
 from .checks import positive
-from .geometry import BLOCK_RTOL, SPACING_TOLERANCE
+from .fluid.settings import RE_LAPLACIAN
+from .geometry import SPACING_TOLERANCE, n_dummy_layers
 from .structure.corotational import local_rotations
 
 FACE_MINUS = -1
-"""``face`` of the outer layer opposite the beam's normal (layer k = 0)."""
+"""``side`` of the particles of the face opposite the beam's normal, and ``face`` of its
+wall layer (layer k = 0)."""
 INTERIOR = 0
-"""``face`` of an interior layer (0 < k < m - 1): it carries no pressure."""
+"""``face`` of a dummy layer (k > 0): it carries no pressure."""
 FACE_PLUS = 1
-"""``face`` of the outer layer on the side of the beam's normal (layer k = m - 1)."""
+"""``side`` of the particles of the face on the side of the beam's normal, and ``face``
+of its wall layer (layer k = 0)."""
 
 
 # ----------------------------------------------------------------------------- particles
 @dataclass(frozen=True, eq=False)
 class BaffleParticles:
-    r"""The particles of a baffle (thickness :math:`t = m l_0`, m >= 2 layers), per unit depth.
+    r"""The particles of a baffle of thickness :math:`t`, per unit depth: the walls of its
+    two faces.
 
-    Ordered layer by layer (k = 0 .. m-1, from the minus face to the plus face), each
-    layer from root to tip: particle ``k * n_along + i`` is station i of layer k. All
-    arrays have one entry per particle and are read-only.
+    Ordered face by face (minus, then plus), each face layer by layer (k = 0, the wall
+    layer, then the dummy layers k = 1 .. n_d), each layer from root to tip: particle
+    ``(f * (n_d + 1) + k) * n_along + i`` is station i of layer k of face f (0 minus,
+    1 plus). All arrays have one entry per particle and are read-only.
 
     Attributes
     ----------
-    x0, y0 : rest positions, :math:`X(s_i) + d_k n_0`.
+    x0, y0 : rest positions, :math:`X(s_i) + d\,n_0`.
     s : station along the centre line, :math:`s_i = (i + 1/2) l_s`.
     e, xi : the element that holds the station and the local coordinate in it,
         :math:`s_i = (e + \xi) l_e`, :math:`\xi \in [0, 1]`.
-    d : offset across, :math:`d_k = (k + 1/2) l_0 - t/2`, along the beam's normal.
+    d : offset across, along the beam's normal: :math:`\pm(t/2 - l_0/2 - k l_0)`.
     layer : k.
-    face : :data:`FACE_PLUS` (k = m-1), :data:`FACE_MINUS` (k = 0), :data:`INTERIOR`,
+    side : the face the particle belongs to, :data:`FACE_PLUS` or :data:`FACE_MINUS`: the
+        side of the centre line whose fluid sees it.
+    face : ``side`` on the wall layer (k = 0, the particles that carry the face's
+        pressure), :data:`INTERIOR` on the dummy layers.
     l_s : the spacing along the beam, the face length each face particle represents.
     thickness, l0 : t and the particle spacing.
-    n_along, n_across : n and m.
+    n_along, n_across : n and the number of layers, 2 (n_d + 1).
     n_elements, length : of the beam the particles were made for (checked on use).
+    free_tip : the beam's tip is free (not clamped or pinned into a wall).
     """
 
     x0: np.ndarray
@@ -90,6 +99,7 @@ class BaffleParticles:
     xi: np.ndarray
     d: np.ndarray
     layer: np.ndarray
+    side: np.ndarray
     face: np.ndarray
     l_s: float
     thickness: float
@@ -98,6 +108,7 @@ class BaffleParticles:
     n_across: int
     n_elements: int
     length: float
+    free_tip: bool = True
 
     def __len__(self):
         return self.x0.shape[0]
@@ -111,64 +122,62 @@ def _frozen(a):
 
 
 def baffle_particles(beam, thickness, l0) -> BaffleParticles:
-    r"""The particles of a baffle: ``beam`` (its centre line) of thickness :math:`t = m l_0`.
+    r"""The particles of a baffle: ``beam`` (its centre line) of thickness :math:`t`.
 
     Along the beam: :math:`n = \operatorname{round}(L/l_0)` stations
     :math:`s_i = (i + 1/2) l_s`, :math:`l_s = L/n`, the centres of the cells that tile
     :math:`[0, L]` (the root is a cell edge on the clamping wall, the tip a cell edge on
     the free end, as for the free end of a wall in :mod:`mpsfem.geometry`);
-    :math:`|l_s/l_0 - 1|` must not exceed ``geometry.SPACING_TOLERANCE``. Across: the
-    :math:`m` layers :math:`d_k = (k + 1/2) l_0 - t/2` tile :math:`[-t/2, t/2]`, so the
-    outer layers lie :math:`l_0/2` inside the faces, the convention of a wall layer.
+    :math:`|l_s/l_0 - 1|` must not exceed ``geometry.SPACING_TOLERANCE``.
 
-    The faces: the outer layers carry the pressure of the two long faces, each particle a
-    length :math:`l_s` of it (each face needs its own layer: one layer would carry one
-    pressure for both faces, and they would cancel). The tip face (at
-    :math:`s = L`, :math:`t` wide) carries no pressure: its force lies along the beam,
-    an axial load :math:`\le p_{tip} t` that bends the beam only through the geometric
-    stiffness (neglected by the linear beam, an :math:`O(t/L)` share of the load for the
-    co-rotational one); in the paper's cases the tip stands at the still surface where
-    :math:`p \approx 0`. The root face is on the wall.
+    Across: each face is a wall as :mod:`mpsfem.geometry` draws one, seen from the fluid
+    on its side: the wall layer :math:`l_0/2` inside the face and
+    :math:`n_d` = ``geometry.n_dummy_layers`` (for the Laplacian radius) dummy layers
+    :math:`l_0` apart behind it,
 
-    A baffle thinner than two spacings (:math:`t < 2 l_0`, the coarse levels of a
-    self-convergence study: t = 4 mm at l0 = 4 or 8 mm) is two layers at
-    :math:`d = \pm l_0/2`: the fluid then sees a band :math:`2 l_0` thick, while the beam
-    keeps the section of its own :math:`t`.
+    .. math:: d_{\pm,k} = \pm\left(\frac t2 - \frac{l_0}2 - k\,l_0\right),
+              \qquad k = 0, \dots, n_d,
 
-    Raises ValueError when :math:`t/l_0 > 2` is not a whole number (naming the nearest
-    fitting thickness) or when no spacing within the tolerance fits :math:`L`.
+    for any :math:`t > 0`: the face stands at :math:`\pm t/2` at every :math:`l_0`. When
+    :math:`t < (2 n_d + 1) l_0` the two faces' layers overlap in space (for
+    :math:`t < l_0` a wall layer lies beyond the centre line); the fluid keeps them apart
+    (:mod:`mpsfem.fluid.barrier`: each face is seen from its own side only).
+
+    The wall layers carry the pressure of the two long faces, each particle a length
+    :math:`l_s` of it. The tip face (at :math:`s = L`, :math:`t` wide) carries no
+    pressure: its force lies along the beam, an axial load :math:`\le p_{tip} t` that
+    bends the beam only through the geometric stiffness (neglected by the linear beam, an
+    :math:`O(t/L)` share of the load for the co-rotational one). The root face is on the
+    wall.
+
+    Raises ValueError when :math:`t` or :math:`l_0` is not a finite positive number or
+    when no spacing within the tolerance fits :math:`L`.
     """
     t = positive("baffle thickness", thickness)
     l0 = positive("l0", l0)
-    ratio = t / l0
-    m = max(2, round(ratio))
-    if ratio > 2.0 and abs(ratio - m) > BLOCK_RTOL * ratio:
-        raise ValueError(f"baffle thickness {t:g} is {ratio:g} l0; above 2 l0 it must be a "
-                         f"whole number of particle spacings l0 = {l0:g} (nearest: "
-                         f"{m * l0:g})")
     length = beam.length
     n = round(length / l0)
     l_s = length / n if n > 0 else np.inf
     if n < 1 or abs(l_s / l0 - 1.0) > SPACING_TOLERANCE:
         raise ValueError(f"baffle length {length:g} is {length / l0:g} l0: no spacing within "
                          f"{SPACING_TOLERANCE:.0%} of l0 = {l0:g} divides it into whole cells")
+    layers = n_dummy_layers(l0, RE_LAPLACIAN * l0) + 1
     s_along = (np.arange(n) + 0.5) * l_s
-    d_across = (np.arange(m) + 0.5 - 0.5 * m) * l0
-    s = np.tile(s_along, m)
-    d = np.repeat(d_across, n)
-    layer = np.repeat(np.arange(m), n)
+    k = np.tile(np.repeat(np.arange(layers), n), 2)
+    side = np.repeat(np.array([FACE_MINUS, FACE_PLUS], np.int8), layers * n)
+    d = side * (0.5 * t - 0.5 * l0 - k * l0)
+    s = np.tile(s_along, 2 * layers)
     le = beam.element_length
     e = np.minimum(np.floor(s / le).astype(np.int64), beam.n_elements - 1)
     xi = np.clip(s / le - e, 0.0, 1.0)
-    face = np.where(layer == 0, FACE_MINUS,
-                    np.where(layer == m - 1, FACE_PLUS, INTERIOR)).astype(np.int8)
+    face = np.where(k == 0, side, INTERIOR).astype(np.int8)
     x0 = beam.root[0] + s * beam.direction[0] + d * beam.normal[0]
     y0 = beam.root[1] + s * beam.direction[1] + d * beam.normal[1]
     return BaffleParticles(x0=_frozen(x0), y0=_frozen(y0), s=_frozen(s), e=_frozen(e),
-                           xi=_frozen(xi), d=_frozen(d), layer=_frozen(layer),
+                           xi=_frozen(xi), d=_frozen(d), layer=_frozen(k), side=_frozen(side),
                            face=_frozen(face), l_s=float(l_s), thickness=t, l0=l0,
-                           n_along=int(n), n_across=int(m), n_elements=beam.n_elements,
-                           length=length)
+                           n_along=int(n), n_across=2 * layers, n_elements=beam.n_elements,
+                           length=length, free_tip=beam.tip_support == "free")
 
 
 # ------------------------------------------------------------------------------ the map

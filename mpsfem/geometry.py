@@ -55,6 +55,17 @@ SPACING_TOLERANCE = 0.05
 MIN_DISTANCE = 0.5
 """Particles closer than this many l0 are near-duplicates; the same 0.5 l0 as the
 collision distance of :mod:`mpsfem.constants`: such a pair would collide at once."""
+FACE_CLEARANCE = 0.25
+"""A fluid particle whose centre lies closer than this many l0 to a thin structure's face
+(or inside it) is dropped when the fluid is laid (:mod:`mpsfem.fluid.particles`). At rest
+beside a wall a fluid centre stands l0/2 from the face, l0 from the face's wall layer;
+the lattice of a block drawn across the structure puts it anywhere from 0 to l0 from the
+face. Kept at 0, it starts half a spacing from the wall layer: measured on still water at
+l0 = 4 mm beside a 4 mm baffle (tests/scenes/still_floor.toml), the first step threw a
+particle at 2.9 m/s and the Courant guard stopped the run. Dropped below l0/4, a centre
+starts at least 3/4 l0 from the wall layer; the fluid's volume then differs from the
+geometry's by at most 3/4 of a cell column at each face (1/2 where the centres kept
+are those outside the face)."""
 
 
 @dataclass(frozen=True, eq=False)

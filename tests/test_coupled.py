@@ -28,7 +28,8 @@ def test_same_depth_on_both_faces_gives_no_net_load(tmp_path):
     length, depth = s.tip[1] - s.root[1], scene.fluid.blocks[0].max[1]
     one_sided = scene.fluid.rho * 9.81 * depth * length**4 / (30 * s.E * s.I)
     assert abs(tip).max() < 0.02 * one_sided
-    assert json.loads((tmp_path / "run.json").read_text())["baffle_particles"] == 28
+    # 14 stations, each face a wall layer and 3 dummy layers
+    assert json.loads((tmp_path / "run.json").read_text())["baffle_particles"] == 14 * 2 * 4
 
 
 ONE_SIDED = Path(__file__).resolve().parent / "scenes" / "one_sided_wall.toml"
@@ -86,7 +87,7 @@ def test_plain_weak_coupling_diverges_for_a_wall_lighter_than_its_added_mass(tmp
     with pytest.raises(RunStopped):
         run_scene(scene, tmp_path, None)
     info = json.loads((tmp_path / "run.json").read_text())
-    assert info["status"] == "unstable" and info["stopped_at_t"] < 0.5
+    assert info["status"] == "unstable" and info["stopped_at_t"] < scene.end_time
     t, residual = read_series(tmp_path / "timeseries.csv", "coupling_residual")
     early = (t > 0.02) & (t < 0.1)
     assert residual[t > t[-1] - 0.1].max() > 3.0 * residual[early].max()

@@ -6,6 +6,8 @@ habit): a fake fluid (hydrostatic pressure on a face) loads the real beam; the r
 checks the discrete virtual work.
 """
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -82,60 +84,104 @@ def nodal_resultants(beam, y, F, point):
 
 
 # ----------------------------------------------------------------------------- particles
-def test_paper_baffle_particles_tile_the_section():
+@pytest.mark.parametrize("l0", [0.008, 0.004, 0.002])
+def test_paper_baffle_faces_stand_at_t_over_2_at_every_level(l0):
+    """Case 1's 4 mm baffle at the levels of the convergence study: each face is a wall
+    layer l0/2 inside the face plus dummy layers behind it, so the fluid meets both faces
+    at +- t/2 = 2 mm whatever l0 (for l0 = 8 mm the wall layers lie beyond the centre
+    line, at -+ 2 mm)."""
     beam = vertical_baffle()
-    bp = baffle_particles(beam, T1, L01)
-    assert isinstance(bp, BaffleParticles)
-    assert (bp.n_along, bp.n_across, len(bp)) == (29, 2, 58)
-    assert bp.l_s == pytest.approx(L1 / 29, rel=1e-15) and abs(bp.l_s / L01 - 1) < 0.05
-    assert set(np.unique(bp.d)) == {-L01 / 2, L01 / 2}
-    assert np.all(bp.face[bp.layer == 0] == FACE_MINUS)
-    assert np.all(bp.face[bp.layer == 1] == FACE_PLUS)
-    # cells of l_s x l0 at the particles tile the baffle [0, L] x [-t/2, t/2] exactly
-    assert len(bp) * bp.l_s * bp.l0 == pytest.approx(L1 * T1, rel=1e-14)
-    np.testing.assert_allclose(np.sort(np.unique(bp.s)), (np.arange(29) + 0.5) * L1 / 29,
+    bp = baffle_particles(beam, T1, l0)
+    assert isinstance(bp, BaffleParticles) and bp.thickness == T1
+    n = round(L1 / l0)
+    layers = 4  # the wall layer and 3 dummy layers fill the Laplacian's 4 l0
+    assert (bp.n_along, bp.n_across, len(bp)) == (n, 2 * layers, 2 * layers * n)
+    assert bp.l_s == pytest.approx(L1 / n, rel=1e-15) and abs(bp.l_s / l0 - 1) < 0.05
+    for side in (FACE_MINUS, FACE_PLUS):
+        mine = bp.side == side
+        wall = mine & (bp.layer == 0)
+        assert np.all(bp.face[wall] == side) and np.all(bp.face[mine & ~wall] == INTERIOR)
+        np.testing.assert_allclose(bp.d[wall] + side * l0 / 2, side * T1 / 2, rtol=0,
+                                   atol=1e-15)  # the face, l0/2 beyond the wall layer
+        for k in range(layers):
+            np.testing.assert_allclose(bp.d[mine & (bp.layer == k)],
+                                       side * (T1 / 2 - l0 / 2 - k * l0), rtol=0, atol=1e-15)
+    np.testing.assert_allclose(np.sort(np.unique(bp.s)), (np.arange(n) + 0.5) * L1 / n,
                                rtol=0, atol=1e-15)
-    # the minus layer lies on the side opposite the normal (-1, 0): x = +l0/2
-    np.testing.assert_allclose(bp.x0[bp.face == FACE_MINUS], L01 / 2, rtol=0, atol=1e-18)
-    np.testing.assert_allclose(bp.y0, bp.s, rtol=0, atol=1e-18)
+    # the normal is (-1, 0): the plus face's wall layer at x = -(t/2 - l0/2)
+    np.testing.assert_allclose(bp.x0[bp.face == FACE_PLUS], -(T1 / 2 - l0 / 2), atol=1e-18)
+    rest = beam.root + np.outer(bp.s, beam.direction) + np.outer(bp.d, beam.normal)
+    np.testing.assert_allclose(np.stack([bp.x0, bp.y0], axis=1), rest, atol=1e-15)
     # the station is (e + xi) l_e, xi in [0, 1]
-    assert np.all((bp.xi >= 0) & (bp.xi <= 1)) and bp.e.max() == beam.n_elements - 1
+    assert np.all((bp.xi >= 0) & (bp.xi <= 1)) and bp.e.max() < beam.n_elements
     np.testing.assert_allclose((bp.e + bp.xi) * beam.element_length, bp.s, rtol=1e-14)
     with pytest.raises(ValueError):
         bp.x0[0] = 1.0  # read-only
 
 
-def test_layers_and_interior_of_a_thick_baffle():
+CASE1 = Path(__file__).resolve().parent.parent / "workflow" / "scenes" / "case1.toml"
+
+
+@pytest.mark.parametrize("l0", [0.008, 0.004, 0.002])
+def test_case1_fluid_fills_the_tank_up_to_the_faces_at_every_level(l0):
+    """Case 1 (56 mm of oil, a whole number of cells at each level) with its baffle laid
+    into the fluid: no fluid particle's centre lies in the baffle's 4 mm section or
+    within l0/4 of a face (geometry.FACE_CLEARANCE), and the fluid the baffle displaces
+    is its t h to within half a cell column at each face, l0 h in all, at these levels
+    (the rule's bound is 3/4 of a column a face). Measured: 0.5 l0 h (8 mm: the columns
+    beside the baffle kept, l0/4 from the faces), 1.0 l0 h (4 mm: the columns on the
+    faces dropped), 0 (2 mm)."""
+    from mpsfem.fluid.barrier import inside_band
+    from mpsfem.fluid.particles import StructureParticles, particles_from_scene
+    from mpsfem.scene import load_scene
+    from mpsfem.structure.part import build_structure
+
+    depth = 0.056
+    scene = load_scene(CASE1, [f"fluid.l0={l0}",
+                               f"fluid.blocks=[{{min=[0.0005,0.0],max=[0.6085,{depth}]}}]"])
+    beam = build_structure(scene.structure).beam
+    bp = baffle_particles(beam, scene.structure.thickness, l0)
+    line = (np.ascontiguousarray(beam.nodes[:, 0]), np.ascontiguousarray(beam.nodes[:, 1]))
+    thin = StructureParticles(bp.x0, bp.y0, 0 * bp.x0, 0 * bp.y0, side=bp.side,
+                              wall=bp.face != INTERIOR, thickness=bp.thickness,
+                              centre_line=line)
+    with_baffle = particles_from_scene(scene.fluid, scene.walls, thin)
+    without = particles_from_scene(scene.fluid, scene.walls)
+    fluid = with_baffle.kind == 0
+    assert not inside_band(with_baffle.x[fluid], with_baffle.y[fluid], *line,
+                           0.5 * bp.thickness + 0.25 * l0 - 1e-12).any()
+    displaced = (without.n_fluid - with_baffle.n_fluid) * l0**2
+    assert abs(displaced - bp.thickness * depth) <= l0 * depth + 1e-12
+    # each side sees its own copy of the floor under the baffle, and the faces' particles
+    sided = (with_baffle.side != 0) & ~with_baffle.driven
+    assert sided.any() and np.count_nonzero(with_baffle.side[sided] == 1) == \
+        np.count_nonzero(with_baffle.side[sided] == -1)
+    assert np.array_equal(with_baffle.side[with_baffle.driven], bp.side)
+
+
+def test_layers_of_a_baffle_thicker_than_its_faces_walls():
+    """t = 10 l0: the two faces' layers (4 each) do not overlap; the middle 2 l0 of the
+    section hold no particle (no fluid reaches them)."""
     beam = inclined(5)
-    l0 = 1.0 / 20
-    thick = baffle_particles(beam, 4 * l0, l0)
-    np.testing.assert_allclose(np.unique(thick.d), np.array([-1.5, -0.5, 0.5, 1.5]) * l0,
-                               atol=1e-16)
-    assert list(np.unique(thick.face[thick.layer == 1])) == [INTERIOR]
-    assert list(np.unique(thick.face[thick.layer == 2])) == [INTERIOR]
+    l0 = 1.0 / 40
+    thick = baffle_particles(beam, 10 * l0, l0)
+    np.testing.assert_allclose(np.unique(thick.d),
+                               np.array([-4.5, -3.5, -2.5, -1.5, 1.5, 2.5, 3.5, 4.5]) * l0,
+                               atol=1e-15)
+    assert np.all(thick.side[thick.d > 0] == FACE_PLUS)
+    assert np.all(thick.face[np.abs(thick.d) < 4 * l0] == INTERIOR)
     rest = beam.root + np.outer(thick.s, beam.direction) + np.outer(thick.d, beam.normal)
     np.testing.assert_allclose(np.stack([thick.x0, thick.y0], axis=1), rest, atol=1e-15)
 
 
 @pytest.mark.parametrize("thickness, l0, key", [
-    (0.005, 0.002, r"2.5 l0.*nearest: 0.004"),
-    (0.0071, 0.002, r"3.55 l0.*nearest: 0.008"),
     (-1.0, 0.002, "thickness"),
+    (np.nan, 0.002, "thickness"),
     (0.004, 0.0, "l0"),
 ])
-def test_thickness_must_be_whole_layers(thickness, l0, key):
+def test_thickness_and_spacing_must_be_positive(thickness, l0, key):
     with pytest.raises(ValueError, match=key):
         baffle_particles(vertical_baffle(), thickness, l0)
-
-
-@pytest.mark.parametrize("l0", [0.004, 0.008])
-def test_baffle_thinner_than_two_spacings_is_drawn_two_layers_thick(l0):
-    """t = 4 mm at the coarse levels of the self-convergence study: faces at +- l0/2."""
-    thin = baffle_particles(vertical_baffle(), 0.004, l0)
-    assert thin.n_across == 2 and thin.thickness == 0.004
-    np.testing.assert_allclose(np.unique(thin.d), [-0.5 * l0, 0.5 * l0], rtol=1e-15)
-    assert set(thin.face[thin.layer == 0]) == {FACE_MINUS}
-    assert set(thin.face[thin.layer == 1]) == {FACE_PLUS}
 
 
 @pytest.mark.parametrize("length", [1.5, 0.4, 2.6])
@@ -180,7 +226,7 @@ def test_velocity_is_the_time_derivative_of_the_positions():
     v = rng.standard_normal(beam.ndof)
     _, _, u, w = baffle_kinematics(beam, y, v, bp)
     errors = []
-    for h in (1e-3, 5e-4):
+    for h in (2.5e-4, 1.25e-4):
         xp = np.stack(baffle_kinematics(beam, y + h * v, v, bp)[:2], axis=1)
         xm = np.stack(baffle_kinematics(beam, y - h * v, v, bp)[:2], axis=1)
         errors.append(np.abs((xp - xm) / (2 * h) - np.stack([u, w], axis=1)).max())
@@ -213,7 +259,7 @@ def test_rigid_rotation_and_rigid_spin(turns):
 def test_bent_cantilever_puts_layers_on_and_beside_the_deflection_curve():
     L, l0, P = 1.0, 1 / 40, 1e-5
     beam = Beam((0.0, 0.0), (L, 0.0), 20, UNIT)
-    bp = baffle_particles(beam, 3 * l0, l0)  # layers at -l0, 0, +l0
+    bp = baffle_particles(beam, 3 * l0, l0)  # wall layers at -l0, +l0
     K = beam.stiffness()
     F = np.zeros(beam.ndof)
     F[-2] = -P
@@ -225,16 +271,16 @@ def test_bent_cantilever_puts_layers_on_and_beside_the_deflection_curve():
     tip = P * L**3 / (3 * EI)
     assert y[-2] == pytest.approx(-tip, rel=1e-12)
     x, yy, _, _ = baffle_kinematics(beam, y, 0 * y, bp)
-    centre = bp.layer == 1
+    centre = bp.layer == 1  # t = 3 l0: each face's first dummy layer is on the centre line
     np.testing.assert_allclose(yy[centre], curve(x[centre]), rtol=0, atol=1e-6 * tip)
-    for k in (0, 2):
-        outer = bp.layer == k
+    for side in (FACE_MINUS, FACE_PLUS):
+        outer = (bp.layer == 0) & (bp.side == side)
         s = bp.s[outer]  # the material station; the nearest curve point is there to O(tip^2)
         normal = np.stack([-slope(s), np.ones_like(s)], axis=1)
         normal /= np.hypot(*normal.T)[:, None]
         offset = np.stack([x[outer] - s, yy[outer] - curve(s)], axis=1)
-        np.testing.assert_allclose(offset, (k - 1) * l0 * normal, rtol=0, atol=1e-6 * l0)
-        thickness = 3 * l0  # the outer layers stand t/2 - l0/2 from the centre line
+        np.testing.assert_allclose(offset, side * l0 * normal, rtol=0, atol=1e-6 * l0)
+        thickness = 3 * l0  # the wall layers stand t/2 - l0/2 from the centre line
         assert np.hypot(*offset.T) == pytest.approx(thickness / 2 - l0 / 2, rel=1e-6)
 
 

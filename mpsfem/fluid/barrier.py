@@ -1,25 +1,58 @@
-r"""Thin barriers: neighbour pairs that a structure's centre line separates.
+r"""Thin structures in the fluid: the two faces of a baffle, each seen from its own side.
 
-A baffle of thickness 2 l0 is thinner than the kernel supports (2.1 l0 and 4.0 l0), so a
-particle on one face would otherwise see, through the baffle, the particles and the
-pressure of the other side. Each step the neighbour pairs (i, j) whose connecting segment
-crosses a barrier polyline (the baffle's deformed centre line, extended into its clamp)
-are taken out of the list every operator uses. Those of them whose far particle ``j``
-belongs to the structure are kept apart, in a second list that counts in the number
-density only: the baffle's far layer then stands to a fluid particle as the dummy layer
-behind a wall does (it fills the kernel support, it carries no pressure for it).
+A baffle of thickness :math:`t` (any :math:`t > 0`, also :math:`t < l_0`) gives the
+fluid two walls, one per face, each drawn as the walls of :mod:`mpsfem.geometry` are: a
+wall layer :math:`l_0/2` inside the face and dummy layers :math:`l_0` apart behind it,
+enough to fill the Laplacian's support (:mod:`mpsfem.coupling`, ``baffle_particles``:
+offsets :math:`d = \pm(t/2 - l_0/2 - k l_0)` from the centre line). This is the wall and
+dummy particle boundary of Koshizuka & Oka (1996, Nucl. Sci. Eng. 123, 421), applied per
+face: the particles of face + are seen by the fluid on the + side of the centre line
+only, those of face - by the fluid on the - side only. The two sets overlap in space
+when :math:`t` is less than the depth of a face's layers, and they never see each other.
+Each face then gives the fluid on its side the full number density of a plane wall at
+the face's true position, whatever :math:`t/l_0`, and its wall layer carries the pressure
+of that side (the face pressure). The explicitly represented polygon wall of Mitsume,
+Yoshimura, Murotani & Yamada (2015, Comput. Part. Mech. 2, 73) would serve the explicit
+MPS; the semi-implicit solver here takes the wall's pressure from the PPE rows of its
+wall particles, so the per-face particle wall keeps one boundary model for tank walls
+and baffle faces alike.
 
-A segment AB crosses PQ when the end points of each lie strictly on opposite sides of the
-other (orientation test with cross products); a crossing must lie within |PQ| of P, so
-only the barrier segments passing within the list radius of particle i are tested.
-The same test on each fluid particle's step r^n -> r^{n+1} counts particles that went
-through the barrier (a stability guard).
+Visibility of a neighbour pair (i, j), rebuilt at every neighbour search
+(:func:`cut_pairs`):
+
+* a pair with a particle of one side (``side`` = +1 / -1: a face's particle, or a tank
+  wall particle laid once per side near the faces, :mod:`mpsfem.fluid.particles`): kept
+  when both are on the same side; any other particle's side is the sign of its signed
+  distance to the deformed centre line (:func:`centre_line_sides`; + on the left of the
+  polyline, the side of the beam's normal);
+* a fluid-fluid pair: cut when its segment crosses the centre line (orientation test
+  with cross products, :func:`crosses`), so the two sides exchange no pressure through
+  the baffle;
+* any other pair (fluid or wall particles with the tank's walls away from the baffle):
+  kept, a wall for both sides.
+
+At a clamp, where the baffle runs into a wall, each side thus sees its face and its own
+copy of the wall, whole: the corner has the number density of a filled corner, and the
+two faces' layers, which overlap where t is below their depth, never meet in one
+particle's support.
+
+The side of a particle is the sign of the cross product with the segment nearest to it;
+beyond an end of the polyline (past a free tip) it is the side of the extended end
+segment. The centre line is the polyline through the beam's nodes (the chord of each
+element; the Hermite curve departs from it by :math:`\kappa l_e^2/8`).
+
+The guard (:func:`count_crossings`, :func:`inside_band`): no fluid particle may cross a
+face. A step :math:`r^n \to r^{n+1}` that crosses the centre line, or a fluid particle
+whose centre lies in the baffle's band :math:`|d| < t/2`, stops the run. The last
+:math:`l_0/2` before a free end do not count (:func:`without_tip`).
 """
 
 import math
 
 import numba
 import numpy as np
+
+from .settings import FLUID
 
 
 @numba.njit(cache=True, inline="always")
@@ -39,12 +72,17 @@ def crosses(px, py, qx, qy, ax, ay, bx, by):
 
 
 @numba.njit(cache=True, inline="always")
-def _distance_to_segment(px, py, ax, ay, bx, by):
+def _parameter(px, py, ax, ay, bx, by):
+    """Parameter of the projection of P on the line AB (0 at A, 1 at B), unclamped."""
     dx, dy = bx - ax, by - ay
     length2 = dx * dx + dy * dy
-    s = 0.0 if length2 == 0.0 else ((px - ax) * dx + (py - ay) * dy) / length2
-    s = min(1.0, max(0.0, s))
-    ex, ey = px - ax - s * dx, py - ay - s * dy
+    return 0.0 if length2 == 0.0 else ((px - ax) * dx + (py - ay) * dy) / length2
+
+
+@numba.njit(cache=True, inline="always")
+def _distance_to_segment(px, py, ax, ay, bx, by):
+    s = min(1.0, max(0.0, _parameter(px, py, ax, ay, bx, by)))
+    ex, ey = px - ax - s * (bx - ax), py - ay - s * (by - ay)
     return math.sqrt(ex * ex + ey * ey)
 
 
@@ -77,6 +115,37 @@ def near_segments(x, y, bx, by, radius):
 
 
 @numba.njit(cache=True)
+def centre_line_sides(x, y, bx, by, seg_off, seg):
+    r"""Signed distance to the polyline, its side and whether the nearest point is an end.
+
+    For each particle with segments near it (``seg_off``, ``seg`` of
+    :func:`near_segments`): the nearest of those segments, the distance :math:`|d|` to it,
+    the sign of :math:`(B - A)\times(P - A)` (+1 on the left of the polyline, -1 on the
+    right), and ``beyond``: the nearest point is the polyline's first or last vertex,
+    outside its ends (there the sign is that of the extended end segment). Particles
+    without a near segment get side 0, distance ``inf``.
+    """
+    n = x.size
+    last = bx.size - 2
+    side = np.zeros(n, np.int8)
+    d = np.full(n, np.inf)
+    beyond = np.zeros(n, np.bool_)
+    for i in range(n):
+        best = np.inf
+        for t in range(seg_off[i], seg_off[i + 1]):
+            s = seg[t]
+            dist = _distance_to_segment(x[i], y[i], bx[s], by[s], bx[s + 1], by[s + 1])
+            if dist < best:
+                best = dist
+                c = _cross(bx[s], by[s], bx[s + 1], by[s + 1], x[i], y[i])
+                side[i] = 1 if c >= 0.0 else -1
+                u = _parameter(x[i], y[i], bx[s], by[s], bx[s + 1], by[s + 1])
+                beyond[i] = (s == last and u > 1.0) or (s == 0 and u < 0.0)
+        d[i] = best
+    return side, d, beyond
+
+
+@numba.njit(cache=True)
 def _pair_crosses(x, y, i, k, bx, by, seg_off, seg):
     for t in range(seg_off[i], seg_off[i + 1]):
         s = seg[t]
@@ -85,65 +154,64 @@ def _pair_crosses(x, y, i, k, bx, by, seg_off, seg):
     return False
 
 
-@numba.njit(cache=True)
-def cut_pairs(x, y, offsets, split, j, bx, by, seg_off, seg, structure):
-    """Remove barrier-crossing pairs from a partitioned CSR neighbour list, in place.
+@numba.njit(cache=True, inline="always")
+def visible(x, y, i, k, kind, side, d, sided, bx, by, seg_off, seg):
+    """The pair rule of the module docstring: same side for a pair with a particle of one
+    side (``sided``), no crossing of the centre line for a fluid pair, kept otherwise.
+    A segment that crosses the centre line has a point on it, so both its ends lie
+    within its length of the line: a fluid pair with an end farther (``d``, the distance
+    to the line) is kept without testing."""
+    if sided[i] or sided[k]:
+        return side[i] != 0 and side[i] == side[k]
+    if kind[i] == FLUID and kind[k] == FLUID:
+        dx, dy = x[k] - x[i], y[k] - y[i]
+        r2 = dx * dx + dy * dy
+        if d[i] * d[i] > r2 or d[k] * d[k] > r2:
+            return True
+        return not _pair_crosses(x, y, i, k, bx, by, seg_off, seg)
+    return True
 
-    Only the rows with a barrier segment near them (``seg_off``) are touched: their
-    visible pairs are moved to the front of the row in their order, small-radius part
-    first, and ``split[i]`` is moved to the end of that part. The removed pairs whose far
-    particle is a structure particle (``structure[k]``), within the small-radius part
-    only (they count in the number density), are written right after the visible ones.
-    Returns ``end`` (row i's visible pairs are ``j[offsets[i]:end[i]]``) and the hidden
-    list's (h_start, h_end) over the same ``j``, empty for the untouched rows. Measured on
-    Case 1 at l0 = 2 mm (448,000 pairs, 268 rows touched; one thread, medians of 30):
-    0.47 ms a step, against 1.77 ms for rebuilding the whole list. The rows keep their
-    order, so every operator sums the same terms in the same order as with a rebuilt list.
+
+@numba.njit(cache=True)
+def cut_pairs(x, y, kind, offsets, split, j, bx, by, seg_off, seg, side, d, sided):
+    """Remove the invisible pairs (:func:`visible`) from a partitioned CSR list, in place.
+
+    ``side`` is every particle's side (that of ``sided`` particles their own, that of the
+    others from :func:`centre_line_sides`), ``d`` its distance to the centre line
+    (``inf`` where none was near). Only the rows with a barrier segment near
+    them (``seg_off``, taken at a radius that reaches every sided particle's neighbours)
+    are touched: their visible pairs are
+    moved to the front of the row in their order, small-radius part first, and
+    ``split[i]`` is moved to the end of that part. Returns ``end``: row i's visible pairs
+    are ``j[offsets[i]:end[i]]``. The rows keep their order, so every operator sums the
+    same terms in the same order as it would over a list built without those pairs.
     """
     n = offsets.size - 1
     end = offsets[1:].copy()
-    h_start = np.zeros(n, np.int64)
-    h_end = np.zeros(n, np.int64)
-    buf = np.empty(0, j.dtype)
     for i in range(n):
         if seg_off[i + 1] == seg_off[i]:
             continue
         a, b, s_old = offsets[i], offsets[i + 1], split[i]
-        if buf.size < b - a:
-            buf = np.empty(b - a, j.dtype)
         w = a
         s_new = b
-        nh = 0
         for q in range(a, b):
             if q == s_old:
                 s_new = w
             k = j[q]
-            if _pair_crosses(x, y, i, k, bx, by, seg_off, seg):
-                if q < s_old and structure[k]:
-                    buf[nh] = k
-                    nh += 1
-            else:
+            if visible(x, y, i, k, kind, side, d, sided, bx, by, seg_off, seg):
                 j[w] = k  # w <= q: never overwrites a pair still to be read
                 w += 1
         split[i] = min(s_new, w)
         end[i] = w
-        h_start[i] = w
-        for t in range(nh):
-            j[w + t] = buf[t]
-        h_end[i] = w + nh
-    return end, h_start, h_end
+    return end
 
 
 def without_tip(bx, by, length):
     """The polyline (bx, by) shortened by ``length`` at its last point (the free end),
     for the crossing guard: a step that cuts the centre line within l0/2 of the free end
     goes round the tip, not through the baffle, since the particles resolve the tip's
-    corner no better than that. Measured on Case 2 at l0 = 8 mm: a surface particle
-    flowing over the bent baffle passed 0.04 mm below the tip point, 0.65 l0 from the
-    nearest baffle particle, and stopped the run at t = 2.06 s. (With the cases'
-    collision distance of 0.8 l0 no fluid particle can rest between the two top
-    particles of the baffle, 0.5 l0 from each.) The last segment keeps at least its
-    start point."""
+    corner no better than that (the last station of a face lies l0/2 before the tip).
+    The last segment keeps at least its start point."""
     bx = np.array(bx, dtype=np.float64)
     by = np.array(by, dtype=np.float64)
     ex, ey = bx[-1] - bx[-2], by[-1] - by[-2]
@@ -173,3 +241,13 @@ def count_crossings(x_old, y_old, x_new, y_new, moving, bx, by, radius):
                         first = i
                     break
     return count, first
+
+
+def inside_band(x, y, bx, by, half_thickness):
+    r"""Mask of the points whose centre lies in the band :math:`|d| < t/2` along the
+    polyline (not beyond its ends): inside the baffle's solid section."""
+    x = np.ascontiguousarray(x, dtype=np.float64)
+    y = np.ascontiguousarray(y, dtype=np.float64)
+    seg_off, seg = near_segments(x, y, bx, by, half_thickness)
+    _, d, beyond = centre_line_sides(x, y, bx, by, seg_off, seg)
+    return (d < half_thickness) & ~beyond

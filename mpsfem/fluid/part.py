@@ -38,7 +38,7 @@ from .. import vtk
 from ..motion import NoMotion, Roll, frequency_to_omega
 from ..scene import BlockSpec, MotionSpec, Scene, WallSpec
 from .operators import w
-from .particles import Particles, particles_from_scene
+from .particles import Particles, StructureParticles, particles_from_scene
 from .settings import DUMMY, FLUID
 from .solver import FluidSolver
 
@@ -147,14 +147,24 @@ class FluidRunner:
             solver.step(k * spec.dt)
         return time.perf_counter() - start
 
-    def start(self, structure=None, barrier=None) -> None:
-        """Particles and solver; a coupled run adds its structure's particles (x, y, u, v)
-        and the callable giving the structure's centre line (see FluidSolver)."""
-        particles = particles_from_scene(self.spec, self.scene.walls, structure)
+    def start(self, structure=None, barrier=None, faces=None) -> None:
+        """Particles and solver; a coupled run adds its structure's particles
+        ``structure`` = (x, y, u, v), the callable ``barrier`` giving the structure's
+        centre line (see FluidSolver) and ``faces``, which names each particle's face:
+        ``faces.side`` (+1 / -1 per particle), ``faces.face`` (nonzero on the wall layers
+        that carry the pressure, 0 on dummies), ``faces.thickness`` and
+        ``faces.free_tip`` (:class:`mpsfem.coupling.BaffleParticles`)."""
+        thin = None
+        if structure is not None:
+            thin = StructureParticles(*structure, side=faces.side, wall=faces.face != 0,
+                                      thickness=faces.thickness, centre_line=barrier(),
+                                      free_tip=faces.free_tip)
+        particles = particles_from_scene(self.spec, self.scene.walls, thin)
         self._move_to(particles, 0.0)
         self._co_move(particles)
         self.solver = FluidSolver(self.spec, particles, self.motion,
-                                  domain_box(particles, self.spec.l0), barrier=barrier)
+                                  domain_box(particles, self.spec.l0), barrier=barrier,
+                                  thickness=None if thin is None else thin.thickness)
 
     def _move_to(self, q: Particles, t: float) -> None:
         """Place the moving walls at their position at t (the tank may start tilted)."""

@@ -94,7 +94,8 @@ import numpy as np
 from ..guards import RunStopped
 from ..scene import FluidSpec
 from . import neighbours, operators, pressure, surface
-from .barrier import count_crossings, cut_pairs, near_segments, without_tip
+from .barrier import (centre_line_sides, count_crossings, cut_pairs, inside_band,
+                      near_segments, without_tip)
 from .collision import collide, reaction
 from .particles import Particles
 from .settings import (COLLISION_RESTITUTION, DIM, DUMMY, FLUID, GAMMA_MIXED_SOURCE,
@@ -192,15 +193,16 @@ class FluidSolver:
     """
 
     def __init__(self, spec: FluidSpec, particles: Particles, motion, box,
-                 skin: float = NEIGHBOUR_SKIN, barrier=None):
+                 skin: float = NEIGHBOUR_SKIN, barrier=None, thickness=None):
         """``motion`` places the moving walls (mpsfem.motion); ``box`` is
         ((xmin, ymin), (xmax, ymax)) in the tank frame, the domain a particle must not
         leave; ``skin`` of the neighbour list as a fraction of l0; ``barrier``, a callable
-        giving the polyline (bx, by) of a thin structure's centre line now, cuts the pairs
-        it separates (:mod:`mpsfem.fluid.barrier`)."""
+        giving the polyline (bx, by) of a thin structure's centre line now, and
+        ``thickness``, the structure's t: each of its faces is seen from its own side
+        only (``particles.side``, :mod:`mpsfem.fluid.barrier`)."""
         self.spec, self.particles, self.motion, self.box = spec, particles, motion, box
         self.barrier = barrier
-        self.hidden = None
+        self.thickness = thickness
         q = particles
         nf = q.n_fluid
         if not np.all(q.kind[:nf] == FLUID):
@@ -220,6 +222,7 @@ class FluidSolver:
         self.extra_searches = 0
         self.collision_impulse = np.zeros((len(q), 2))
         self.matrix = self.unknown_particles = None  # of the last PPE
+        self.reach = self._reach() if barrier is not None else 0.0
         self.nbr = self._search(0, 0.0)
         r = self.radii
         n = self._number_density()
@@ -240,25 +243,39 @@ class FluidSolver:
         self._searched_at = (q.x.copy(), q.y.copy())
         return self._cut(nbr) if self.barrier is not None else nbr
 
-    def _cut(self, nbr: neighbours.Neighbours) -> neighbours.Neighbours:
-        """Remove the pairs the barrier separates; keep the far structure particles of
-        the removed pairs for the number density (``self.hidden``)."""
+    def _reach(self) -> float:
+        """Distance from the centre line within which a particle may have a structure
+        particle among its neighbours: the structure's farthest particle from it (at the
+        start; the faces' layers keep their offsets) plus the list's largest radius, and
+        one l0 more for the centre line's chords under deformation."""
         q, r = self.particles, self.radii
         bx, by = self.barrier()
-        seg_off, seg = near_segments(q.x, q.y, bx, by, r.large + r.skin)
-        end, h_start, h_end = cut_pairs(q.x, q.y, nbr.offsets, nbr.split, nbr.j, bx, by,
-                                        seg_off, seg, q.driven)
-        self.hidden = (h_start, h_end, nbr.j)
+        sx = np.ascontiguousarray(q.x[q.driven])
+        sy = np.ascontiguousarray(q.y[q.driven])
+        seg_off, seg = near_segments(sx, sy, bx, by, np.inf)
+        _, d, _ = centre_line_sides(sx, sy, bx, by, seg_off, seg)
+        return (float(d.max()) if d.size else 0.0) + r.large + r.skin + r.l0
+
+    def _cut(self, nbr: neighbours.Neighbours) -> neighbours.Neighbours:
+        """Keep the pairs each particle sees (:func:`barrier.cut_pairs`): a particle of a
+        face (or a wall particle laid for one side, ``particles.side``) only from its own
+        side of the centre line, no fluid pair across it."""
+        q = self.particles
+        bx, by = self.barrier()
+        seg_off, seg = near_segments(q.x, q.y, bx, by, self.reach)
+        side, d, _ = centre_line_sides(q.x, q.y, bx, by, seg_off, seg)
+        sided = q.side != 0
+        side[sided] = q.side[sided]
+        end = cut_pairs(q.x, q.y, q.kind, nbr.offsets, nbr.split, nbr.j, bx, by, seg_off,
+                        seg, side, d, sided)
         return neighbours.Neighbours(offsets=nbr.offsets, split=nbr.split, j=nbr.j, r=nbr.r,
                                      r_small=nbr.r_small, order=nbr.order, end=end)
 
     def _number_density(self) -> np.ndarray:
-        """n_i over the visible neighbours, plus the structure particles behind a barrier."""
+        """n_i over the visible neighbours (each face of a structure fills the support of
+        the fluid on its side, as the dummy layers of a tank wall do)."""
         q, r = self.particles, self.radii
-        n = operators.number_density(q.x, q.y, *self.nbr.small, r.small)
-        if self.hidden is not None:
-            n += operators.number_density(q.x, q.y, *self.hidden, r.small)
-        return n
+        return operators.number_density(q.x, q.y, *self.nbr.small, r.small)
 
     def _refresh(self, step: int, t: float) -> None:
         """Search again if a particle moved more than skin / 2 since the last search."""
@@ -437,18 +454,28 @@ class FluidSolver:
                              f"{ymax:.4g}] m")
 
     def _check_crossing(self, step: int, t: float) -> None:
-        """No fluid particle may pass through the barrier (the baffle) in a step; the
-        last l0/2 before its free end do not count (:func:`barrier.without_tip`)."""
+        """No fluid particle may cross a face of the thin structure: its step must not
+        cross the centre line, and its centre must not lie in the solid section
+        (:func:`barrier.inside_band`, :math:`|d| < t/2`); the last l0/2 before the free
+        end do not count (:func:`barrier.without_tip`)."""
         q, f = self.particles, self.f
         bx, by = without_tip(*self.barrier(), 0.5 * self.radii.l0)
         x0, y0 = self._before
         count, first = count_crossings(x0, y0, q.x[f], q.y[f],
-                                               np.ones(self.n_fluid, np.bool_), bx, by,
-                                               self.radii.large)
+                                       np.ones(self.n_fluid, np.bool_), bx, by,
+                                       self.radii.large)
         if count:
             raise RunStopped(f"step {step}, t = {t:.6g} s: {count} fluid particle(s) went "
-                             f"through the baffle, first particle {first} now at "
-                             f"({q.x[first]:.4g}, {q.y[first]:.4g}) m")
+                             f"through the baffle, first particle {first} from "
+                             f"({x0[first]:.4g}, {y0[first]:.4g}) to ({q.x[first]:.4g}, "
+                             f"{q.y[first]:.4g}) m")
+        inside = np.flatnonzero(inside_band(q.x[f], q.y[f], bx, by, 0.5 * self.thickness))
+        if inside.size:
+            k = int(inside[0])
+            raise RunStopped(f"step {step}, t = {t:.6g} s: {inside.size} fluid particle(s) "
+                             f"inside the baffle (closer than t/2 = {0.5 * self.thickness:.4g}"
+                             f" m to its centre line), first particle {k} at ({q.x[k]:.4g}, "
+                             f"{q.y[k]:.4g}) m, from ({x0[k]:.4g}, {y0[k]:.4g}) m")
 
     def check(self, step: int, t: float) -> None:
         """Guards: non-finite state, the Courant number (the fastest particle), a particle
