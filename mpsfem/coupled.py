@@ -210,6 +210,7 @@ class Baffle:
         self.masses = np.zeros(self.beam.n_elements + 1)  # nodal added masses, kg/m
         self.estimates = deque(maxlen=ADDED_MASS_MEMORY)  # the last nodal estimates
         self.v_window = None  # the nodal velocity the fluid saw over the last structure step
+        self.seen, self.elapsed = None, 0.0  # the state the fluid placed it at (place)
         self.residual = 0.0  # interface_residual of the last structure step
         self.carried = 0.0  # norm of the load the beam carried over that step
         self.load = None  # the fluid's load of the last structure step
@@ -237,6 +238,7 @@ class Baffle:
         integrator.y[:], integrator.v[:], integrator.a[:] = y, v, a
         integrator.initialise(self.weight + self.part.force(0.0))
         self.v_window = integrator.v.copy()
+        self.place(integrator.y, integrator.v)
 
     def unit_normal_velocity(self) -> np.ndarray:
         """Nodal velocities of the beam translating at unit speed along its normal, each
@@ -253,9 +255,25 @@ class Baffle:
         integrator = self.part.integrator
         return baffle_kinematics(self.beam, integrator.y, integrator.v, self.particles)
 
+    def place(self, y, v) -> None:
+        """The nodal state (y, v) the fluid's baffle particles were last placed at; from
+        there they move on at their velocities, one fluid step at a time (:meth:`drift`)."""
+        self.seen = (y.copy(), v.copy())
+        self.elapsed = 0.0
+
+    def drift(self, dt: float) -> None:
+        """The baffle particles moved on by dt (the fluid's ``_move_walls``)."""
+        self.elapsed += dt
+
     def polyline(self):
-        """The deformed centre line through the nodes, run on into the clamp."""
-        y = self.part.integrator.y
+        """The deformed centre line through the nodes, run on into the clamp, where the
+        fluid's baffle particles are: the nodes of the state they were placed at moved on
+        at its nodal velocities for the time since, as each particle moves at its own
+        (:meth:`place`, :meth:`drift`). A centre line held at the structure step would lag
+        the faces by up to k fluid steps of their motion (at 0.2 m/s and k dt_f = 8 ms,
+        1.6 mm, most of t/2 for a 4 mm baffle)."""
+        y_seen, v_seen = self.seen
+        y = y_seen + self.elapsed * v_seen
         nodes = self.beam.nodes + y.reshape(-1, 3)[:, :2]
         angle = np.arctan2(self.beam.direction[1], self.beam.direction[0]) + y[3 * self.root + 2]
         inside = nodes[self.root] - self.reach * np.array([np.cos(angle), np.sin(angle)])
@@ -396,10 +414,12 @@ class CoupledRunner:
         q = self.fluid.solver.particles
         x, yy, u, w = baffle_kinematics(self.baffle.beam, y, v, self.baffle.particles)
         q.x[self.index], q.y[self.index], q.u[self.index], q.v[self.index] = x, yy, u, w
+        self.baffle.place(y, v)
 
     def _fluid_step(self, step: int, t: float) -> None:
         """Step (1) for one fluid step, and its share of the averages of Eq. (9)."""
         clock = time.perf_counter()
+        self.baffle.drift(self.dt)
         self.fluid.advance(step, t)
         self.split["fluid"] += time.perf_counter() - clock
         q = self.fluid.solver.particles
