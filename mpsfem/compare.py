@@ -14,6 +14,8 @@ period is the mean spacing of upward crossings of the history's mean.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pandas as pd
 
@@ -72,3 +74,25 @@ def fitted_order(h: np.ndarray, err: np.ndarray) -> float:
     if keep.sum() < 2:
         return float("nan")
     return float(np.polyfit(np.log(h[keep]), np.log(err[keep]), 1)[0])
+
+
+def richardson(values, ratio: float = 2.0) -> dict:
+    r"""Observed order and Richardson estimate from a quantity on three levels, coarse to
+    fine, each refined by ``ratio`` (Roache 1998, *Verification and Validation in
+    Computational Science and Engineering*, ch. 5):
+
+    .. math:: p = \frac{\ln|(f_2 - f_1)/(f_3 - f_2)|}{\ln r},\qquad
+              f_\infty = f_3 + \frac{f_3 - f_2}{r^p - 1}.
+
+    ``converging`` is true when the successive differences shrink,
+    :math:`|f_3 - f_2| < |f_2 - f_1|`, and keep their sign (monotone convergence); otherwise
+    p and the estimate are NaN (no asymptotic range is shown by these levels).
+    """
+    f1, f2, f3 = (float(v) for v in values)
+    d1, d2 = f2 - f1, f3 - f2
+    out = {"difference_coarse": d1, "difference_fine": d2, "converging": False,
+           "order": float("nan"), "extrapolated": float("nan")}
+    if np.isfinite(d1) and np.isfinite(d2) and 0.0 < abs(d2) < abs(d1) and d1 * d2 > 0.0:
+        p = math.log(abs(d1 / d2)) / math.log(ratio)
+        out.update(converging=True, order=p, extrapolated=f3 + d2 / (ratio**p - 1.0))
+    return out

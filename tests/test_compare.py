@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from mpsfem.compare import errors, fitted_order, period
+from mpsfem.compare import errors, fitted_order, period, richardson
 
 
 def test_identical_histories_have_zero_error():
@@ -41,3 +41,16 @@ def test_fitted_order():
     h = np.array([0.1, 0.05, 0.025])
     assert fitted_order(h, 3 * h**2) == pytest.approx(2.0, abs=1e-12)
     assert np.isnan(fitted_order(h[:1], h[:1]))
+
+
+def test_richardson_recovers_order_and_limit_of_a_power_law():
+    """f(h) = 5 + 2 h^1.5 on h = 4, 2, 1: order 1.5 and the limit 5, exactly; levels whose
+    differences grow or change sign show no convergence."""
+    h = np.array([4.0, 2.0, 1.0])
+    out = richardson(5.0 + 2.0 * h**1.5)
+    assert out["converging"]
+    assert out["order"] == pytest.approx(1.5, rel=1e-12)
+    assert out["extrapolated"] == pytest.approx(5.0, rel=1e-12)
+    assert not richardson([1.0, 2.0, 4.0])["converging"]
+    assert not richardson([1.0, 2.0, 1.5])["converging"]
+    assert np.isnan(richardson([1.0, 2.0, 1.5])["order"])

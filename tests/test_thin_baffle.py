@@ -147,19 +147,15 @@ def test_still_water_keeps_its_particles_and_loads_both_faces_hydrostatically(na
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", [
-    "floor", "side",
-    pytest.param("ceiling", marks=pytest.mark.xfail(
-        reason="the water circulates through the 3 l0 gap under the gate's free tip: "
-               "measured 0.10 m/s farther than 3 l0 from the tip, 0.18 m/s beside it",
-        strict=True)),
-    "both_ends"])
+@pytest.mark.parametrize("name", ["floor", "side", "ceiling", "both_ends"])
 def test_still_water_stays_still_away_from_a_free_tip(name):
     """The largest speed over the last 0.5 s of the 2 s of the fluid farther than 3 l0
     from a free tip stays below 10 % of sqrt(g h): no jet at a clamp or along a face
     (the still tank without a baffle holds 2.9 % of it at this l0, the free-surface
-    particles' jitter). Within 3 l0 of a free tip the fluid is not still (measured up to
-    0.08-0.18 m/s): beyond the tip each fluid particle sees the face of its side of the
-    extended centre line, whose layers stand across that line for t < l0."""
+    particles' jitter; measured 4.9 / 4.0 / 7.1 / 4.6 % for floor, side, ceiling, both
+    ends). Within 3 l0 of a free tip the fluid is not still (measured up to 0.08, 0.09 and
+    0.33 m/s at the floor, side and ceiling tips): beyond the tip each fluid particle sees
+    the face of its side of the extended centre line, whose layers stand across that line
+    for t < l0."""
     *_, (_, away), _, _ = still_water(name)
     assert away < 0.1 * np.sqrt(9.81 * 0.096)

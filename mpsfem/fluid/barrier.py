@@ -39,7 +39,9 @@ particle's support.
 The side of a particle is the sign of the cross product with the segment nearest to it;
 beyond an end of the polyline (past a free tip) it is the side of the extended end
 segment. The centre line is the polyline through the beam's nodes (the chord of each
-element; the Hermite curve departs from it by :math:`\kappa l_e^2/8`).
+element; the Hermite curve departs from it by :math:`\kappa l_e^2/8`), where the baffle's
+particles are at each fluid step: between two structure steps the particles move on at
+their velocities, and the nodes of the line with them (``mpsfem.coupled.Baffle.polyline``).
 
 The guard (:func:`count_crossings`, :func:`inside_band`): no fluid particle may cross a
 face. A step :math:`r^n \to r^{n+1}` that crosses the centre line, or a fluid particle

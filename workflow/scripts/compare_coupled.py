@@ -16,6 +16,13 @@ time loop (compile time apart, in its own column) and the particle counts.
   second roll period, :math:`T_{roll} \le t < 2 T_{roll}`, and over the last; reported
   as the residual over the load in each window and the growth of the residual from the
   first window to the last (NaN for a run whose series lacks them).
+* Geometry of each level: the fluid's area (fluid particles times :math:`l_0^2`) against
+  the paper's, :math:`W h - t h_w` (tank width, Table 1 depth, the baffle's thickness and
+  wetted length), as a relative error and as the still depth it amounts to; the baffle's
+  faces stand at :math:`\pm t/2` at every level (:mod:`mpsfem.fluid.barrier`).
+* Convergence of the tip amplitude over three levels (:func:`mpsfem.compare.richardson`):
+  whether the successive differences shrink, the observed order and the Richardson
+  estimate of the converged amplitude.
 * Exact resonance: the same level run at :math:`f_1` (rule coupled_resonance) against the
   paper's frequency: the amplitudes of both and the RMS of the difference of the two
   histories over the paper run's amplitude.
@@ -60,7 +67,7 @@ import yaml
 from _common import start
 from _fluid import check, log_checks, run_info, status_check, write_metrics
 
-from mpsfem.compare import errors, period, read_series
+from mpsfem.compare import errors, period, read_series, richardson
 from mpsfem.scene import load_scene
 
 WESTERGAARD = 14.0 * 1.2020569031595942 / math.pi**3
@@ -129,6 +136,18 @@ def main(snakemake):
     f_paper = scene.motion.frequency_hz
     table = pd.DataFrame([level_row(p, i, f_paper)
                           for p, i in zip(snakemake.input.series, snakemake.input.info)])
+    # --- geometry of each level against the paper's (docstring)
+    st = scene.structure
+    length = math.dist(st.root, st.tip)
+    depth = s["depth"]
+    bottom = min(st.root[1], st.tip[1]) <= 1e-9
+    wetted = min(length, depth) if bottom else max(0.0, depth - min(st.root[1], st.tip[1]))
+    xs = [x for x, _ in scene.walls[0].points]
+    width = max(xs) - min(xs)
+    area = width * depth - st.thickness * wetted
+    fluid_area = table["fluid_particles"].astype(float) * table["l0"].astype(float) ** 2
+    table["area_error"] = fluid_area / area - 1.0
+    table["still_depth_mm"] = 1e3 * (fluid_area + st.thickness * wetted) / width
     finest = table.iloc[-1]
     t_f, y_f = read_series(finest["path"], tip)
     table["e_rms"] = np.nan
@@ -165,12 +184,12 @@ def main(snakemake):
                                "compared_to_t (where the first of the two stopped)",
     }
 
+    # --- convergence of the tip amplitude over the last three levels (docstring)
+    amplitudes = table[f"{tip}_amplitude_mm"].astype(float).to_numpy()
+    ok = bool((table["status"] == "ok").all())
+    convergence = (richardson(amplitudes[-3:]) if len(table) >= 3 and ok else None)
+
     # --- added mass (docstring)
-    st = scene.structure
-    length = math.dist(st.root, st.tip)
-    depth = s["depth"]
-    bottom = min(st.root[1], st.tip[1]) <= 1e-9
-    wetted = min(length, depth) if bottom else max(0.0, depth - min(st.root[1], st.tip[1]))
     added = 2.0 * WESTERGAARD * scene.fluid.rho * wetted**2
     own = st.rho * st.thickness * length
     added_mass = {"ratio": added / own, "added_kg_per_m": added, "baffle_kg_per_m": own,
@@ -256,9 +275,23 @@ def main(snakemake):
                            "value": row["residual_over_load_last"],
                            "note": f"{row['residual_over_load_second']:.3g} over the second; "
                                    f"residual growth x {row['residual_growth']:.3g} (medians)"})
+        report.append({"metric": f"fluid area error against the paper's, {at}",
+                       "value": row["area_error"],
+                       "note": f"still depth {row['still_depth_mm']:.2f} mm against "
+                               f"{depth * 1e3:g} mm; faces at +-t/2 = "
+                               f"{st.thickness * 5e2:g} mm"})
         if np.isfinite(row["e_rms"]):
             report.append({"metric": f"self-convergence RMS error of the tip, {at}",
                            "value": row['e_rms'], "note": f"against l0 {finest['l0'] * 1e3:g} mm"})
+    if convergence is not None:
+        converging = "shrink" if convergence["converging"] else "do not shrink"
+        report.append({"metric": "observed order of the tip amplitude (last three levels)",
+                       "value": convergence["order"],
+                       "note": f"successive differences {convergence['difference_coarse']:.3g}, "
+                               f"{convergence['difference_fine']:.3g} mm: they {converging}"})
+        report.append({"metric": "Richardson estimate of the converged tip amplitude [mm]",
+                       "value": convergence["extrapolated"],
+                       "note": "NaN where the differences do not shrink monotonically"})
     report.append({"metric": f"tip amplitude change at f_1 = {resonance['frequency_hz']:.4f} Hz",
                    "value": resonance_summary["amplitude_change"],
                    "note": f"against {f_paper:g} Hz, l0 {res['l0'] * 1e3:g} mm"})
@@ -282,7 +315,7 @@ def main(snakemake):
         l0=float(finest["l0"]), dt=float(finest["dt"]), structure_dt=float(finest["structure_dt"]),
         roll_frequency_hz=f_paper, roll_amplitude_deg=scene.motion.amplitude_deg,
         levels=json.loads(table.drop(columns="path").to_json(orient="records")),
-        resonance=resonance_summary, added_mass=added_mass,
+        resonance=resonance_summary, added_mass=added_mass, convergence=convergence,
         notes={"amplitude": "half peak-to-peak of the tank-frame x displacement, t >= 1/f",
                "period": "mean spacing of upward crossings of the mean, t >= 1/f",
                "wall_s": "the time loop of the finest level; compile time apart (compile_s)"})
