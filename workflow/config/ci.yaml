@@ -124,9 +124,9 @@ fluid:
 # distance), the full 5 s. No self-convergence at one level; the exact-resonance run at
 # the same level. All six runs: about 5 min here with --cores 2 (numba 2 threads; the
 # machine shared), compile or cache load 0.15 s each.
-# Regression values (per case, `regression`): measured by this workflow with the scenes of commit ec262b3
-# on a 2-core machine, numba 0.68.1, numpy 2.4.6 (the scenes' added-mass coupling, the
-# collision impulses on the baffle, the wall divergence over fluid neighbours only).
+# Regression values (per case, `regression`): measured by this workflow on a 2-core machine,
+# numba 0.68.1, numpy 2.4.6, with the scenes' added-mass coupling and each face of the
+# baffle a wall at its true position (mpsfem.fluid.barrier).
 # To measure them again: run the workflow and read tip_amplitude_mm, tip_period_s,
 # fluid_particles, status, stopped_at_t from {runs}/coupled/<case>/metrics.json. A guard
 # against unintended change of the solver or the workflow, not a statement about the
@@ -149,9 +149,9 @@ coupled:
       reference: {folder: data/reference/case1, rms: 0.3, period: 0.1}
       regression:
         status: ok
-        tip_amplitude_mm: {value: 7.633, rtol: 0.05}
-        tip_period_s: {value: 1.6559, rtol: 0.05}
-        fluid_particles: {value: 518, atol: 0}
+        tip_amplitude_mm: {value: 9.237, rtol: 0.05}
+        tip_period_s: {value: 1.6695, rtol: 0.05}
+        fluid_particles: {value: 532, atol: 0}
     case2:
       scene: workflow/scenes/case2.toml
       depth: 0.1148
@@ -163,9 +163,9 @@ coupled:
       reference: {folder: data/reference/case2, rms: 0.3, period: 0.1}
       regression:
         status: ok
-        tip_amplitude_mm: {value: 80.72, rtol: 0.05}
-        tip_period_s: {value: 1.1970, rtol: 0.05}
-        fluid_particles: {value: 1036, atol: 0}
+        tip_amplitude_mm: {value: 88.62, rtol: 0.05}
+        tip_period_s: {value: 1.1757, rtol: 0.05}
+        fluid_particles: {value: 1064, atol: 0}
     case3:
       scene: workflow/scenes/case3.toml
       depth: 0.0574
@@ -177,6 +177,6 @@ coupled:
       reference: {folder: data/reference/case3, rms: 0.3, period: 0.1}
       regression:
         status: ok
-        tip_amplitude_mm: {value: 50.97, rtol: 0.05}
-        tip_period_s: {value: 1.4744, rtol: 0.05}
+        tip_amplitude_mm: {value: 47.19, rtol: 0.05}
+        tip_period_s: {value: 1.4905, rtol: 0.05}
         fluid_particles: {value: 532, atol: 0}
