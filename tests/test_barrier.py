@@ -5,9 +5,11 @@ import numpy as np
 import pytest
 
 from mpsfem.fluid import neighbours
-from mpsfem.fluid.barrier import (centre_line_sides, count_crossings, cut_pairs, inside_band,
-                                  near_segments, without_tip)
+from mpsfem.fluid.barrier import (beyond_tip_density, centre_line_sides, count_crossings,
+                                  cut_pairs, inside_band, near_segments, without_tip)
 from mpsfem.fluid.settings import FLUID, WALL
+
+from fluid_twins import kernel
 
 
 def crosses_twin(p, q, a, b):
@@ -161,3 +163,20 @@ def test_crossing_within_half_a_spacing_of_the_free_end_goes_round_the_tip():
     y = np.array([0.97, 0.9])
     count, first = count_crossings(x_old, y, x_new, y, np.ones(2, np.bool_), gx, gy, 0.4)
     assert (count, first) == (1, 1)
+
+
+def test_beyond_tip_density_matches_the_twin():
+    """The number density the fluid of the other side adds to face particles, against a
+    dense numpy sum; fluid of the face's own side adds nothing."""
+    rng = np.random.default_rng(3)
+    re = 0.021
+    x, y = rng.uniform(0, 0.03, 6), rng.uniform(0, 0.03, 6)
+    side = rng.choice(np.array([-1, 1], np.int8), 6)
+    fx, fy = rng.uniform(0, 0.03, 9), rng.uniform(0, 0.03, 9)
+    fside = rng.choice(np.array([-1, 1], np.int8), 9)
+    r = np.hypot(x[:, None] - fx[None, :], y[:, None] - fy[None, :])
+    twin = (kernel(r, re) * (side[:, None] != fside[None, :])).sum(axis=1)
+    assert np.allclose(beyond_tip_density(x, y, side, fx, fy, fside, re), twin,
+                       rtol=1e-12, atol=0.0)
+    one_side = np.full(9, side[0], np.int8)
+    assert np.all(beyond_tip_density(x, y, side, fx, fy, one_side, re)[side == side[0]] == 0.0)

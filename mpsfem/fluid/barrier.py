@@ -54,6 +54,7 @@ import math
 import numba
 import numpy as np
 
+from .operators import w
 from .settings import FLUID
 
 
@@ -206,6 +207,30 @@ def cut_pairs(x, y, kind, offsets, split, j, bx, by, seg_off, seg, side, d, side
         split[i] = min(s_new, w)
         end[i] = w
     return end
+
+
+@numba.njit(cache=True)
+def beyond_tip_density(x, y, side, fx, fy, fside, re):
+    r"""Number density that fluid beyond a free tip adds to face particles of the other
+    side: for each face particle i (``x``, ``y``, ``side``),
+    :math:`\sum_k w(|\mathbf r_i - \mathbf r_k|)` over the fluid particles k beyond the
+    tip (``fx``, ``fy``, their side ``fside`` of the extended centre line) with
+    :math:`s_k \ne s_i`, kernel :func:`mpsfem.fluid.operators.w` at radius ``re``.
+
+    A face particle at the tip station sees only its own side's fluid (the pair rule of the
+    module docstring), but its support reaches past the tip, where the fluid on the other
+    side of the extended centre line lies against the same end of the baffle. Left out,
+    that fluid makes the station's number density fall by about a quarter, the particle
+    counts as free surface (p = 0), and the fluid of its side creeps round the tip into
+    the corner it leaves unguarded. The free-surface test of those particles counts it
+    (FluidSolver._surface); every other use of the number density keeps the pair rule.
+    """
+    out = np.zeros(x.size)
+    for a in range(x.size):
+        for b in range(fx.size):
+            if fside[b] != side[a]:
+                out[a] += w(math.hypot(x[a] - fx[b], y[a] - fy[b]), re)
+    return out
 
 
 def without_tip(bx, by, length):

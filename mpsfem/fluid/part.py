@@ -164,7 +164,8 @@ class FluidRunner:
         self._co_move(particles)
         self.solver = FluidSolver(self.spec, particles, self.motion,
                                   domain_box(particles, self.spec.l0), barrier=barrier,
-                                  thickness=None if thin is None else thin.thickness)
+                                  thickness=None if thin is None else thin.thickness,
+                                  free_tip=thin is not None and thin.free_tip)
 
     def _move_to(self, q: Particles, t: float) -> None:
         """Place the moving walls at their position at t (the tank may start tilted)."""

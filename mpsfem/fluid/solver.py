@@ -94,13 +94,13 @@ import numpy as np
 from ..guards import RunStopped
 from ..scene import FluidSpec
 from . import neighbours, operators, pressure, surface
-from .barrier import (centre_line_sides, count_crossings, cut_pairs, inside_band,
-                      near_segments, without_tip)
+from .barrier import (beyond_tip_density, centre_line_sides, count_crossings, cut_pairs,
+                      inside_band, near_segments, without_tip)
 from .collision import collide, reaction
 from .particles import Particles
 from .settings import (COLLISION_RESTITUTION, DIM, DUMMY, FLUID, GAMMA_MIXED_SOURCE,
                        GRADIENT_CORRECTION_FLOOR, NEIGHBOUR_SKIN, RE_GRADIENT, RE_LAPLACIAN,
-                       RE_NUMBER_DENSITY, USE_COMPRESSIBILITY)
+                       RE_NUMBER_DENSITY, SURFACE_N_HIGH, USE_COMPRESSIBILITY, WALL)
 
 
 STAGES = ("neighbours", "explicit", "ppe_assembly", "ppe_solve", "correction", "guards")
@@ -193,16 +193,20 @@ class FluidSolver:
     """
 
     def __init__(self, spec: FluidSpec, particles: Particles, motion, box,
-                 skin: float = NEIGHBOUR_SKIN, barrier=None, thickness=None):
+                 skin: float = NEIGHBOUR_SKIN, barrier=None, thickness=None,
+                 free_tip: bool = False):
         """``motion`` places the moving walls (mpsfem.motion); ``box`` is
         ((xmin, ymin), (xmax, ymax)) in the tank frame, the domain a particle must not
         leave; ``skin`` of the neighbour list as a fraction of l0; ``barrier``, a callable
         giving the polyline (bx, by) of a thin structure's centre line now, and
         ``thickness``, the structure's t: each of its faces is seen from its own side
-        only (``particles.side``, :mod:`mpsfem.fluid.barrier`)."""
+        only (``particles.side``, :mod:`mpsfem.fluid.barrier`); ``free_tip``: the polyline's
+        last point is a free end, whose face particles take the fluid beyond it into their
+        free-surface test (:meth:`_surface`)."""
         self.spec, self.particles, self.motion, self.box = spec, particles, motion, box
         self.barrier = barrier
         self.thickness = thickness
+        self.free_tip = free_tip
         q = particles
         nf = q.n_fluid
         if not np.all(q.kind[:nf] == FLUID):
@@ -224,10 +228,7 @@ class FluidSolver:
         self.matrix = self.unknown_particles = None  # of the last PPE
         self.reach = self._reach() if barrier is not None else 0.0
         self.nbr = self._search(0, 0.0)
-        r = self.radii
-        n = self._number_density()
-        q.surface = surface.free_surface(q.x, q.y, q.kind, n, *self.nbr.small, r.small,
-                                         r.n0_small, r.f0)
+        self._surface(self._number_density())
 
     # -- stages -------------------------------------------------------------------------
     def _search(self, step: int, t: float) -> neighbours.Neighbours:
@@ -276,6 +277,33 @@ class FluidSolver:
         the fluid on its side, as the dummy layers of a tank wall do)."""
         q, r = self.particles, self.radii
         return operators.number_density(q.x, q.y, *self.nbr.small, r.small)
+
+    def _surface(self, n: np.ndarray) -> None:
+        """Free-surface flags from the number density ``n`` (:mod:`mpsfem.fluid.surface`);
+        beside a free tip, a face's wall particle is interior where the fluid beyond the
+        tip on the other side of the extended centre line, which it does not see
+        (:func:`barrier.beyond_tip_density`), fills its support to SURFACE_N_HIGH n0."""
+        q, r = self.particles, self.radii
+        q.surface = surface.free_surface(q.x, q.y, q.kind, n, *self.nbr.small, r.small,
+                                         r.n0_small, r.f0)
+        if not self.free_tip:
+            return
+        bx, by = self.barrier()
+        near = np.hypot(q.x - bx[-1], q.y - by[-1]) < 2.0 * r.small
+        faces = np.flatnonzero(near & q.driven & (q.kind == WALL) & (q.surface != 0))
+        fluid = np.flatnonzero(near & (q.kind == FLUID))
+        if faces.size == 0 or fluid.size == 0:
+            return
+        fx, fy = q.x[fluid], q.y[fluid]
+        side, _, beyond = centre_line_sides(fx, fy, bx, by, *near_segments(fx, fy, bx, by,
+                                                                           np.inf))
+        last = bx.size - 2  # the beyond flag of the free end, not of the clamped one
+        ahead = ((fx - bx[last]) * (bx[-1] - bx[last]) + (fy - by[last]) * (by[-1] - by[last])
+                 > 0.0)
+        keep = beyond & ahead
+        extra = beyond_tip_density(q.x[faces], q.y[faces], q.side[faces], fx[keep], fy[keep],
+                                   side[keep], r.small)
+        q.surface[faces[n[faces] + extra >= SURFACE_N_HIGH * r.n0_small]] = 0
 
     def _refresh(self, step: int, t: float) -> None:
         """Search again if a particle moved more than skin / 2 since the last search."""
@@ -326,8 +354,7 @@ class FluidSolver:
         clock = time.perf_counter()
         start, end, j = self.nbr.small
         n = self._number_density()
-        q.surface = surface.free_surface(q.x, q.y, q.kind, n, start, end, j, r.small,
-                                         r.n0_small, r.f0)
+        self._surface(n)
         div = operators.divergence(q.x, q.y, q.kind, q.u, q.v, start, end, j, r.small,
                                    r.n0_small)
         source = pressure.mixed_source(div, n, r.n0_small, spec.rho, spec.dt)
