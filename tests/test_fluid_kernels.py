@@ -547,6 +547,64 @@ def test_multigrid_preconditioner_symmetric_positive(ppe):
     assert r1 @ z1 > 0 and r2 @ z2 > 0
 
 
+def test_kept_multigrid_hierarchy_serves_a_moved_particle_set(box, ref):
+    """A hierarchy built on one PPE preconditions the PPE of moved particles (other
+    unknowns, other positions): the V-cycle stays symmetric positive definite, with
+    the nodes of empty cells in no aggregate, and PCG reaches the same solution."""
+    x, y, kind = box["x"], box["y"], box["kind"]
+
+    def ppe_at(x, y):
+        nb = neighbours.build(x, y, kind, RE_L, RE_S)
+        n = operators.number_density(x, y, *nb.small, RE_S)
+        flag = surface.free_surface(x, y, kind, n, *nb.small, RE_S, ref["n0s"], ref["f0"])
+        row, particle = pressure.unknowns(kind, flag, nb.order)
+        return pressure.assemble(x, y, kind, row, particle, *nb.large, RE_L, ref["n0l"],
+                                 ref["laml"])
+
+    a0 = ppe_at(x, y)
+    rng = np.random.default_rng(3)
+    fluid = kind == S.FLUID
+    x1, y1 = x.copy(), y.copy()
+    x1[fluid] += 0.3 * L0 * rng.standard_normal(fluid.sum())
+    y1[fluid] += 0.3 * L0 * rng.standard_normal(fluid.sum())
+    a1 = ppe_at(x1, y1)
+    assert a1.shape != a0.shape
+    mg = pressure.Multigrid()
+    pressure.solve(a0, np.ones(a0.shape[0]), multigrid=mg)
+    levels = mg.preconditioner(a1)
+    agg = np.asarray(levels[4][0])
+    assert agg.size == a1.shape[0] and mg.builds == 1
+    cells = preconditioners.map_to_cells(np.array([a0.x.min() - 1e-3, a0.x.min()]),
+                                         np.array([a0.y.min(), a0.y.min()]), *mg.cells)
+    assert cells[0] == -1 and cells[1] >= 0
+    r1, r2 = rng.normal(size=(2, a1.shape[0]))
+    z1, z2 = np.empty_like(r1), np.empty_like(r2)
+    preconditioners.vcycle(*levels, r1.copy(), z1)
+    preconditioners.vcycle(*levels, r2.copy(), z2)
+    assert abs(r2 @ z1 - r1 @ z2) <= 1e-12 * np.sqrt((r1 @ z1) * (r2 @ z2))
+    assert r1 @ z1 > 0 and r2 @ z2 > 0
+    b = a1.to_scipy() @ (rng.normal(size=a1.shape[0]) + 10.0)
+    p_kept, _, res = pressure.solve(a1, b, rtol=1e-12, multigrid=mg)
+    p_fresh, _, _ = pressure.solve(a1, b, rtol=1e-12)
+    assert res <= 1e-12 and mg.builds == 1
+    close(p_kept, p_fresh, 1e-9)
+
+
+def test_multigrid_rebuilds_when_the_iterations_grow(ppe):
+    """The hierarchy is rebuilt once the solves on it took AMG_REBUILD_ITERATIONS more
+    iterations, in all, than at the fewest of them."""
+    a = ppe["a"]
+    b = np.ones(a.shape[0])
+    mg = pressure.Multigrid(rebuild_iterations=2)
+    _, cold, _ = pressure.solve(a, b, multigrid=mg)
+    _, warm, _ = pressure.solve(a, b, p0=pressure.solve(a, b, rtol=1e-4)[0], multigrid=mg)
+    assert warm <= cold - 3 and mg.least == warm and mg.builds == 1
+    pressure.solve(a, b, multigrid=mg)  # from zero: cold - warm > 2 more than the fewest
+    assert mg.extra == cold - warm and mg.builds == 1
+    pressure.solve(a, b, multigrid=mg)  # so this one runs on a new hierarchy
+    assert mg.builds == 2 and mg.least == cold and mg.extra == 0
+
+
 def test_mixed_source_formula():
     div = np.array([0.0, 1.0, -2.0])
     n = np.array([10.0, 10.0, 10.5])

@@ -127,6 +127,10 @@ AMG_CELL = 0.5
 AMG_OMEGA = 1.5
 """Over-correction of the piecewise-constant coarse correction (Notay 2010, Electron.
 Trans. Numer. Anal. 37, 123; Braess 1995): measured best near 1.5 for this PPE."""
+AMG_REBUILD_ITERATIONS = 2
+"""The multigrid hierarchy kept across steps (mpsfem.fluid.pressure.krylov.Multigrid) is
+rebuilt once the solves on it have taken this many iterations more, in all, than at the
+fewest any of them took; 0 rebuilds it as soon as a solve takes one more."""
 AMG_MAX_COARSE = 200
 """Coarsening stops at this many unknowns; the coarsest matrix is factorised densely."""
 AMG_BLOCKS = 2

@@ -220,6 +220,7 @@ class FluidSolver:
         self.extra_searches = 0
         self.collision_impulse = np.zeros((len(q), 2))
         self.matrix = self.unknown_particles = None  # of the last PPE
+        self.multigrid = pressure.Multigrid()  # the PPE preconditioner, kept across steps
         self.nbr = self._search(0, 0.0)
         r = self.radii
         n = self._number_density()
@@ -319,7 +320,8 @@ class FluidSolver:
         self.time_split["ppe_assembly"] += time.perf_counter() - clock
         clock = time.perf_counter()
         try:
-            p, iterations, residual = pressure.solve(matrix, b, q.p[particle], rtol=spec.ppe_tol)
+            p, iterations, residual = pressure.solve(matrix, b, q.p[particle], rtol=spec.ppe_tol,
+                                                     multigrid=self.multigrid)
         except pressure.PressureSolveError as err:
             self._check_state(step, t)  # a non-finite state is the cause, if there is one
             k = int(particle[np.argmax(np.abs(b))]) if particle.size else -1

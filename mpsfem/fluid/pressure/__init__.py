@@ -7,7 +7,9 @@ CSR type and the kernels they share). The names a fluid step needs are imported 
 
     row, particle = pressure.unknowns(kind, surface, order)
     A = pressure.assemble(x, y, kind, row, particle, start, end, j, re, n0, lam)
-    p, iterations, residual = pressure.solve(A, pressure.rhs(source, particle))
+    multigrid = pressure.Multigrid()  # one per run: the hierarchy kept across steps
+    p, iterations, residual = pressure.solve(A, pressure.rhs(source, particle), p_last,
+                                             multigrid=multigrid)
 """
 
 from mpsfem.fluid.pressure.assembly import (
@@ -18,11 +20,12 @@ from mpsfem.fluid.pressure.assembly import (
     scatter,
     unknowns,
 )
-from mpsfem.fluid.pressure.krylov import PRECONDITIONERS, PressureSolveError, solve
+from mpsfem.fluid.pressure.krylov import PRECONDITIONERS, Multigrid, PressureSolveError, solve
 from mpsfem.fluid.pressure.sparse import CSR
 
 __all__ = [
     "CSR",
+    "Multigrid",
     "PRECONDITIONERS",
     "PressureSolveError",
     "assemble",

@@ -19,11 +19,19 @@ on the shared 2-core machine): amg 12 iterations ~30 ms; mic0 29 it ~52 ms; ic0 
 import numba
 import numpy as np
 
-from mpsfem.fluid.pressure.preconditioners import amg_setup, lu_solve, mic0, vcycle
+from mpsfem.fluid.pressure.preconditioners import (
+    amg_setup,
+    cell_map,
+    lu_solve,
+    map_to_cells,
+    mic0,
+    vcycle,
+)
 from mpsfem.fluid.pressure.sparse import diagonal, dot, spmv, transpose
 from mpsfem.fluid.settings import (
     AMG_MAX_COARSE,
     AMG_OMEGA,
+    AMG_REBUILD_ITERATIONS,
     MIC_OMEGA,
     PPE_MAXITER,
     PPE_PRECONDITIONER,
@@ -105,11 +113,86 @@ def _pcg(indptr, indices, data, b, p, rtol, maxiter, mode, ic, mg, inv_diag):
     return it, res, 1
 
 
+class Multigrid:
+    r"""Aggregation multigrid hierarchy of the PCG preconditioner, kept across the PPEs of
+    successive steps.
+
+    The hierarchy (aggregates on square cells, Galerkin coarse matrices, dense factor of
+    the coarsest, ``amg_setup``) is built on one matrix. A later matrix, over other
+    unknowns at other positions, reuses its coarse levels: it is smoothed with its own
+    matrix, and each of its unknowns joins the first-level aggregate of the cell its
+    position lies in (``map_to_cells``; none in a cell that held no unknown). With
+    symmetric Gauss-Seidel smoothing around any symmetric positive definite coarse
+    correction, the V-cycle B is symmetric positive definite,
+
+    .. math:: B = M^{-T} + M^{-1} - M^{-T} A M^{-1}
+              + (I - M^{-T} A)\, \omega P A_c^{-1} P^T (I - A M^{-1}),
+
+    (M + M^T - A is positive semi-definite for (block) Gauss-Seidel on a diagonally
+    dominant A), so PCG converges to the same tolerance on a kept hierarchy, in more
+    iterations the older it is. It is rebuilt before a solve once the solves on it have
+    taken ``rebuild_iterations`` iterations more, in all, than as many solves at the
+    fewest iterations any of them took (the set-up costs about two V-cycles); a solve
+    that fails on a kept hierarchy is repeated on a fresh one.
+    """
+
+    def __init__(self, omega=None, rebuild_iterations=AMG_REBUILD_ITERATIONS):
+        self.omega = AMG_OMEGA if omega is None else float(omega)
+        self.rebuild_iterations = rebuild_iterations
+        self.levels = None
+        self.builds = 0
+        self.fresh = False
+
+    def preconditioner(self, A):
+        """The hierarchy for the matrix A (a CSR with the positions of its unknowns)."""
+        if A.x is None or A.h is None:
+            raise ValueError(
+                "the 'amg' preconditioner needs the positions of the unknowns (CSR.x, .y, .h)"
+            )
+        if self.levels is None or not len(self.levels[4]) or self.extra > self.rebuild_iterations:
+            return self.build(A)  # (a hierarchy of one level is the dense factor of its A)
+        ptrs, inds, dats, invd, aggs, low = self.levels
+        ptrs[0], inds[0], dats[0] = A.indptr, A.indices, A.data
+        invd[0] = 1.0 / diagonal(A.indptr, A.indices, A.data)
+        aggs[0] = map_to_cells(A.x, A.y, *self.cells)
+        self.fresh = False
+        return self.levels + (self.omega,)
+
+    def build(self, A):
+        """A new hierarchy on A."""
+        m = A.shape[0]
+        levels = amg_setup(A.indptr, A.indices, A.data, A.x, A.y, float(A.h), AMG_MAX_COARSE)
+        if levels[5].shape[0] and levels[5][0, 0] < 0:
+            self.levels = None
+            raise PressureSolveError(
+                f"PPE solve: the coarsest aggregation matrix is not positive definite ({m} unknowns): "
+                "a fluid region with no free-surface particle and no compressibility term?"
+            )
+        if len(levels[4]):
+            xmin, ymin, width, height, table = cell_map(A.x, A.y, float(A.h), levels[4][0])
+            self.cells = (xmin, ymin, float(A.h), width, height, table)
+        self.levels, self.fresh, self.least, self.extra = levels, True, PPE_MAXITER, 0
+        self.builds += 1
+        return levels + (self.omega,)
+
+    def record(self, iterations):
+        """Count a solve's iterations against the fewest of any solve on the hierarchy."""
+        self.least = min(self.least, iterations)
+        self.extra += iterations - self.least
+
+
 PRECONDITIONERS = ("amg", "mic0", "ic0", "jacobi")
 
 
 def solve(
-    A, b, p0=None, rtol=PPE_RTOL, maxiter=PPE_MAXITER, preconditioner=PPE_PRECONDITIONER, omega=None
+    A,
+    b,
+    p0=None,
+    rtol=PPE_RTOL,
+    maxiter=PPE_MAXITER,
+    preconditioner=PPE_PRECONDITIONER,
+    omega=None,
+    multigrid=None,
 ):
     r"""Solve A p = b by preconditioned conjugate gradients.
 
@@ -131,6 +214,9 @@ def solve(
     omega : float, optional
         Coarse over-correction of "amg" (settings.AMG_OMEGA) or modification weight of
         "mic0" (settings.MIC_OMEGA).
+    multigrid : Multigrid, optional
+        For "amg": the hierarchy kept from earlier solves (see ``Multigrid``); by
+        default one is built for this solve alone.
 
     Returns
     -------
@@ -162,22 +248,21 @@ def solve(
         ic = (pptr, pind, lu, diag)
     else:
         mode = 2
-        if A.x is None or A.h is None:
-            raise ValueError(
-                "the 'amg' preconditioner needs the positions of the unknowns (CSR.x, .y, .h)"
-            )
-        levels = amg_setup(A.indptr, A.indices, A.data, A.x, A.y, float(A.h), AMG_MAX_COARSE)
-        if levels[5].shape[0] and levels[5][0, 0] < 0:
-            raise PressureSolveError(
-                f"PPE solve: the coarsest aggregation matrix is not positive definite ({m} unknowns): "
-                "a fluid region with no free-surface particle and no compressibility term?"
-            )
-        mg = levels + (AMG_OMEGA if omega is None else float(omega),)
+        if multigrid is None:
+            multigrid = Multigrid(omega)
+        mg = multigrid.preconditioner(A)
     if m == 0:
         return p, 0, 0.0
+    p_start = p.copy() if mode == 2 and not multigrid.fresh else None
     it, res, status = _pcg(
         A.indptr, A.indices, A.data, b, p, float(rtol), int(maxiter), mode, ic, mg, inv_diag
     )
+    if status != 0 and p_start is not None:  # a kept hierarchy: once more on a fresh one
+        p = p_start
+        mg = multigrid.build(A)
+        it, res, status = _pcg(
+            A.indptr, A.indices, A.data, b, p, float(rtol), int(maxiter), mode, ic, mg, inv_diag
+        )
     if status == 2:
         raise PressureSolveError(
             f"PPE solve: p^T A p <= 0 at iteration {it} ({m} unknowns): the matrix is not positive "
@@ -188,6 +273,8 @@ def solve(
             f"PPE solve did not converge: relative residual {res:.3e} > rtol {rtol:.1e} after "
             f"{it} iterations ({m} unknowns, preconditioner {preconditioner})"
         )
+    if mode == 2:
+        multigrid.record(it)
     return p, it, res
 
 

@@ -91,76 +91,79 @@ marker array of the coarse size)."""
 
 @numba.njit(cache=True)
 def _group(cx, cy):
-    """Aggregates = nodes with equal integer cell coordinates (cx, cy), numbered in
-    ascending cy * width + cx (row-major cells). Returns (agg, nc, acx, acy)."""
+    """Aggregates = nodes with equal integer cell coordinates (cx, cy) >= 0, numbered in
+    ascending cy * width + cx (row-major cells), by one counting pass over the cells.
+    Returns (agg, nc, acx, acy)."""
     n = cx.size
     width = cx.max() + 1
-    key = cy * width + cx
-    order = np.argsort(key, kind="mergesort")
-    agg = np.empty(n, np.int64)
+    cells = width * (cy.max() + 1)
+    number = np.zeros(cells, np.int64)
+    for i in range(n):
+        number[cy[i] * width + cx[i]] = 1
     nc = 0
-    last = -1
-    for t in range(n):
-        i = order[t]
-        if key[i] != last:
+    for c in range(cells):
+        if number[c]:
+            number[c] = nc
             nc += 1
-            last = key[i]
-        agg[i] = nc - 1
+    agg = np.empty(n, np.int64)
     acx = np.empty(nc, np.int64)
     acy = np.empty(nc, np.int64)
     for i in range(n):
-        acx[agg[i]] = cx[i]
-        acy[agg[i]] = cy[i]
+        a = number[cy[i] * width + cx[i]]
+        agg[i] = a
+        acx[a] = cx[i]
+        acy[a] = cy[i]
     return agg, nc, acx, acy
 
 
 @numba.njit(parallel=True, cache=True)
 def galerkin(indptr, indices, data, agg, nc):
     r"""Coarse matrix A_c = P^T A P of piecewise-constant aggregation, P_iI = [agg_i = I]:
-    (A_c)_{IJ} = \sum_{i \in I} \sum_{j \in J} a_{ij}. Symmetric when A is. Coarse rows
-    are built in parallel over ``_GALERKIN_CHUNKS`` fixed ranges (each row the same whatever the
-    threads; measured 4.1 ms serial on the benchmark's first level)."""
+    (A_c)_{IJ} = \sum_{i \in I} \sum_{j \in J} a_{ij}. Symmetric when A is. One pass over
+    A: coarse row I is summed into a slot as long as its members' rows (columns in order
+    of first appearance), in parallel over ``_GALERKIN_CHUNKS`` fixed ranges of coarse
+    rows (each row the same whatever the threads), then the slots are compacted."""
     n = agg.size
     start = np.zeros(nc + 1, np.int64)
+    slot = np.zeros(nc + 1, np.int64)
     for i in range(n):
         start[agg[i] + 1] += 1
+        slot[agg[i] + 1] += indptr[i + 1] - indptr[i]
     for c in range(nc):
         start[c + 1] += start[c]
+        slot[c + 1] += slot[c]
     member = np.empty(n, np.int64)
     fill = start[:-1].copy()
     for i in range(n):
         member[fill[agg[i]]] = i
         fill[agg[i]] += 1
     size = (nc + _GALERKIN_CHUNKS - 1) // _GALERKIN_CHUNKS
+    sind = np.empty(slot[nc], np.int32)
+    sdat = np.zeros(slot[nc])
     count = np.zeros(nc + 1, np.int64)
     for chunk in numba.prange(_GALERKIN_CHUNKS):
-        pos = np.full(nc, -1, np.int64)
+        pos = np.full(nc, -1, np.int64)  # rows of a chunk ascend: older marks are < slot[c]
         for c in range(chunk * size, min(nc, (chunk + 1) * size)):
-            k = 0
+            k = slot[c]
             for t in range(start[c], start[c + 1]):
                 i = member[t]
                 for q in range(indptr[i], indptr[i + 1]):
                     cj = agg[indices[q]]
-                    if pos[cj] != c:
-                        pos[cj] = c
+                    if pos[cj] < slot[c]:
+                        pos[cj] = k
+                        sind[k] = cj
                         k += 1
-            count[c + 1] = k
+                    sdat[pos[cj]] += data[q]
+            count[c + 1] = k - slot[c]
     cptr = np.cumsum(count)
     cind = np.empty(cptr[nc], np.int32)
-    cdat = np.zeros(cptr[nc])
-    for chunk in numba.prange(_GALERKIN_CHUNKS):
-        pos = np.full(nc, -1, np.int64)  # rows of a chunk ascend: older marks are < cptr[c]
-        for c in range(chunk * size, min(nc, (chunk + 1) * size)):
-            k = cptr[c]
-            for t in range(start[c], start[c + 1]):
-                i = member[t]
-                for q in range(indptr[i], indptr[i + 1]):
-                    cj = agg[indices[q]]
-                    if pos[cj] < cptr[c]:
-                        pos[cj] = k
-                        cind[k] = cj
-                        k += 1
-                    cdat[pos[cj]] += data[q]
+    cdat = np.empty(cptr[nc])
+    for c in numba.prange(nc):
+        o = cptr[c]
+        a = slot[c]
+        for t in range(cptr[c + 1] - o):
+            cind[o + t] = sind[a + t]
+            cdat[o + t] = sdat[a + t]
     return cptr, cind, cdat
 
 
@@ -244,11 +247,41 @@ def amg_setup(indptr, indices, data, x, y, h, max_coarse):
 
 
 @numba.njit(cache=True)
+def cell_map(x, y, h, agg):
+    """The first-level aggregate of every cell of side h: cells indexed as in
+    ``amg_setup`` (origin at the smallest x and y of the nodes), -1 for a cell with no
+    node. Returns (xmin, ymin, width, height, table) with table[cy * width + cx]."""
+    xmin = x.min()
+    ymin = y.min()
+    width = int((x.max() - xmin) / h) + 1
+    height = int((y.max() - ymin) / h) + 1
+    table = np.full(width * height, -1, np.int64)
+    for i in range(x.size):
+        table[int((y[i] - ymin) / h) * width + int((x[i] - xmin) / h)] = agg[i]
+    return xmin, ymin, width, height, table
+
+
+@numba.njit(parallel=True, cache=True)
+def map_to_cells(x, y, xmin, ymin, h, width, height, table):
+    """Aggregate of each node at (x, y) in the cells of ``cell_map``: that of its cell,
+    -1 outside the map or in a cell that had no node."""
+    agg = np.empty(x.size, np.int64)
+    for i in numba.prange(x.size):
+        fx = (x[i] - xmin) / h
+        fy = (y[i] - ymin) / h
+        agg[i] = -1
+        if fx >= 0.0 and fy >= 0.0 and fx < width and fy < height:
+            agg[i] = table[int(fy) * width + int(fx)]
+    return agg
+
+
+@numba.njit(cache=True)
 def vcycle(ptrs, inds, dats, invd, aggs, low, omega, r, z):
     r"""One V-cycle z = B r: forward Gauss-Seidel from z = 0 on the way down, coarse
     correction z += omega P z_c, backward Gauss-Seidel on the way up, dense Cholesky on
     the coarsest level. Backward GS is the adjoint of forward GS, so B is symmetric;
     omega > 1 over-corrects the too-flat piecewise-constant coarse space (Notay 2010).
+    A node with aggregate -1 is in no aggregate: it is smoothed, not coarse-corrected.
     Levels below AMG_BLOCK_MIN unknowns run on one thread: there, starting the threads of
     a parallel region costs more than the work (measured on the benchmark's PPE, 12,005
     unknowns, 2 threads on the loaded 2-core machine: the CG solve from 50 to 30 ms)."""
@@ -276,7 +309,8 @@ def vcycle(ptrs, inds, dats, invd, aggs, low, omega, r, z):
             _gs_forward_block(ip, ind, dat, dinv, rk, zk, 0, m)
             spmv_serial(ip, ind, dat, zk, az)
         for i in range(m):
-            rc[agg[i]] += rk[i] - az[i]
+            if agg[i] >= 0:
+                rc[agg[i]] += rk[i] - az[i]
         rs.append(rc)
         zs.append(np.empty(nc))
     # coarsest: L L^T z = r
@@ -304,7 +338,8 @@ def vcycle(ptrs, inds, dats, invd, aggs, low, omega, r, z):
         zc = zs[k + 1]
         m = ip.size - 1
         for i in range(m):
-            zk[i] += omega * zc[agg[i]]
+            if agg[i] >= 0:
+                zk[i] += omega * zc[agg[i]]
         if m >= AMG_BLOCK_MIN:
             _gs_backward(ip, ind, dat, dinv, rk, zk, AMG_BLOCKS)
         else:  # one block: no row lies outside it, so z itself serves as "old"
