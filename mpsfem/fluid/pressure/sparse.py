@@ -106,12 +106,13 @@ def transpose(indptr, indices, data, ncols):
     return tptr, tind, tdat
 
 
-@numba.njit(cache=True)
+@numba.njit(parallel=True, cache=True)
 def diagonal(indptr, indices, data):
-    """The diagonal of A (CSR): the stored entries (r, r) of every row r, summed."""
+    """The diagonal of A (CSR): the stored entries (r, r) of every row r, summed (rows in
+    parallel)."""
     m = indptr.size - 1
     d = np.zeros(m)
-    for r in range(m):
+    for r in numba.prange(m):
         for q in range(indptr[r], indptr[r + 1]):
             if indices[q] == r:
                 d[r] += data[q]
