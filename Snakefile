@@ -13,6 +13,7 @@ include: "workflow/rules/coupled.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/validate.smk"
 include: "workflow/rules/paper.smk"
+include: "workflow/rules/performance.smk"
 
 
 rule all:

@@ -4,6 +4,7 @@
     mpsfem check SCENE.toml            # validate only, compile nothing
     mpsfem bench structure             # ms per Newmark step (linear and co-rotational)
     mpsfem bench fluid [--threads 2]   # ms per MPS step, dam break in the Case 1 tank
+    mpsfem bench fluid --scaling [--csv FILE]   # ms per step and memory against size
     mpsfem render RUN_DIR [--t T | --gif] [--out FILE]   # PNG / GIF of a run's snapshots
 
 A mistake in the scene or the output directory ends with one line naming the key or the
@@ -130,6 +131,19 @@ def bench_fluid_scene(l0: float = 0.002, dt: float | None = None):
     })
 
 
+def _set_threads(threads: int | None) -> None:
+    """numba's thread count for a benchmark (None: NUMBA_NUM_THREADS)."""
+    import numba
+
+    from . import fluid  # noqa: F401  first: the fluid package sets OpenMP's wait policy
+
+    if threads is not None:
+        if not 1 <= threads <= numba.config.NUMBA_NUM_THREADS:
+            raise SceneError(f"--threads must lie in 1..{numba.config.NUMBA_NUM_THREADS} "
+                             "(numba's NUMBA_NUM_THREADS at start-up)")
+        numba.set_num_threads(threads)  # starts numba's threads: after the policy is set
+
+
 def bench_fluid(steps: int = 300, l0: float = 0.002, threads: int | None = None,
                 dt: float | None = None) -> list[str]:
     """Time the fluid step on the standard dam break: compile (a warm-up box) apart, then
@@ -140,13 +154,9 @@ def bench_fluid(steps: int = 300, l0: float = 0.002, threads: int | None = None,
     import numba
     import numpy as np
 
-    from .fluid.part import FluidRunner  # first: the solver sets OpenMP's wait policy
+    from .fluid.part import FluidRunner
 
-    if threads is not None:
-        if not 1 <= threads <= numba.config.NUMBA_NUM_THREADS:
-            raise SceneError(f"--threads must lie in 1..{numba.config.NUMBA_NUM_THREADS} "
-                             "(numba's NUMBA_NUM_THREADS at start-up)")
-        numba.set_num_threads(threads)  # starts numba's threads: after the policy is set
+    _set_threads(threads)
 
     scene = bench_fluid_scene(l0, dt)
     runner = FluidRunner(scene)
@@ -199,8 +209,82 @@ def bench_fluid(steps: int = 300, l0: float = 0.002, threads: int | None = None,
     ]
 
 
+SCALING_L0 = (0.004, 0.002, 0.001, 0.0005)
+"""Spacings of the cost-against-size study: about 4k, 15k, 60k and 240k particles."""
+SCALING_PARTICLE_STEPS = 1.5e6
+"""Each size of the study runs about this many particle-steps (10 to 300 steps)."""
+
+
+def _fluid_point(l0: float, steps: int, threads: int | None) -> dict:
+    """One size of the cost-against-size study (run in a process of its own, so that the
+    peak memory is this size's alone)."""
+    import resource
+
+    import numba
+    import numpy as np
+
+    from .fluid.part import FluidRunner
+
+    _set_threads(threads)
+    runner = FluidRunner(bench_fluid_scene(l0))
+    runner.warm_up()
+    runner.start()
+    solver, dt = runner.solver, runner.scene.fluid.dt
+    wall = []
+    for k in range(1, steps + 1):
+        t0 = time.perf_counter()
+        solver.step(k * dt)
+        wall.append(time.perf_counter() - t0)
+    return {"l0": l0, "particles": len(solver.particles), "fluid": solver.n_fluid,
+            "steps": steps, "threads": numba.get_num_threads(),
+            "ms_per_step": 1e3 * float(np.median(wall)),
+            "iterations": solver.ppe_iterations / steps,
+            "peak_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}
+
+
+def bench_fluid_scaling(l0s=SCALING_L0, threads: int | None = None,
+                        csv: str | None = None) -> list[str]:
+    r"""Cost against size: the standard dam break at each spacing of ``l0s``, each in a
+    fresh process, about SCALING_PARTICLE_STEPS particle-steps each (from rest); median
+    ms per step, peak memory (maximum resident set of that process, the interpreter and
+    the compiled kernels included), and the exponent a of the least-squares fit
+    ms per step ~ N^a over the sizes. ``csv`` also writes the table there."""
+    import multiprocessing
+
+    import numpy as np
+
+    _set_threads(threads)  # checks the value before any size runs
+    rows = []
+    context = multiprocessing.get_context("spawn")
+    for l0 in l0s:
+        n_guess = 15880 * (0.002 / l0) ** 2
+        steps = int(np.clip(round(SCALING_PARTICLE_STEPS / n_guess), 10, 300))
+        with context.Pool(1) as pool:
+            rows.append(pool.apply(_fluid_point, (l0, steps, threads)))
+    n = np.array([r["particles"] for r in rows], float)
+    ms = np.array([r["ms_per_step"] for r in rows])
+    exponent = float(np.polyfit(np.log(n), np.log(ms), 1)[0]) if len(rows) > 1 else float("nan")
+    lines = ["cost against size (standard dam break, from rest; peak memory of a process "
+             "running one size):",
+             "l0 m, particles, fluid, steps, threads, median ms per step, PPE iterations per "
+             "step, peak MB"]
+    lines += [f"{r['l0']:g}, {r['particles']}, {r['fluid']}, {r['steps']}, {r['threads']}, "
+              f"{r['ms_per_step']:.1f}, {r['iterations']:.1f}, {r['peak_mb']:.0f}" for r in rows]
+    lines.append(f"fitted exponent: ms per step ~ N^{exponent:.2f}")
+    if csv is not None:
+        import pandas as pd
+
+        frame = pd.DataFrame(rows)
+        frame["exponent"] = exponent
+        frame.to_csv(csv, index=False)
+        lines.append(f"wrote {csv}")
+    return lines
+
+
 def _bench(args) -> int:
-    if args.part == "fluid":
+    if args.part == "fluid" and args.scaling:
+        lines = bench_fluid_scaling(tuple(args.scaling_l0), args.threads, args.csv)
+    elif args.part == "fluid":
         lines = bench_fluid(args.steps or 300, args.l0, args.threads, args.dt)
     else:
         lines = bench_structure(args.elements, args.steps or 10_000, args.repeats)
@@ -264,6 +348,12 @@ def main(argv: list[str] | None = None) -> int:
                        help="fluid: time step in s (default: Courant 0.1 for sqrt(2 g H))")
     bench.add_argument("--threads", type=int, default=None,
                        help="fluid: numba threads (at most NUMBA_NUM_THREADS)")
+    bench.add_argument("--scaling", action="store_true",
+                       help="fluid: cost against size, ms per step and peak memory at each "
+                            "--scaling-l0 (about 4k to 240k particles), with the fitted exponent")
+    bench.add_argument("--scaling-l0", type=float, nargs="+", default=list(SCALING_L0),
+                       metavar="L0", help="fluid --scaling: the spacings in m")
+    bench.add_argument("--csv", default=None, help="fluid --scaling: also write the table here")
     bench.set_defaults(func=_bench)
     add_render(sub)
     args = parser.parse_args(argv)

@@ -416,6 +416,24 @@ def test_bench_fluid_prints_its_figures(capsys):
         assert line in out, line
 
 
+def test_bench_fluid_scaling_writes_its_table(tmp_path, capsys):
+    """The cost-against-size contract: one row per spacing, in a process of its own, the
+    fitted exponent, and the CSV the workflow's figure reads."""
+    import pandas as pd
+
+    from mpsfem.cli import main
+
+    csv = tmp_path / "scaling.csv"
+    assert main(["bench", "fluid", "--scaling", "--scaling-l0", "0.02", "0.01", "--threads", "1",
+                 "--csv", str(csv)]) == 0
+    out = capsys.readouterr().out
+    assert "fitted exponent: ms per step ~ N^" in out and "peak MB" in out
+    table = pd.read_csv(csv)
+    assert list(table.l0) == [0.02, 0.01] and table.particles.is_monotonic_increasing
+    assert (table.ms_per_step > 0).all() and (table.peak_mb > 0).all()
+    assert np.isfinite(table.exponent).all() and (table.threads == 1).all()
+
+
 # -- hydrostatic tank -----------------------------------------------------------------------
 
 

@@ -1,6 +1,10 @@
 # The coupled MPS-FEM rolling-tank cases (the seed paper's Figs. 6-13): simulate
 # each case at the config's levels and once at the exact linear resonance, compare (one rule
-# per case), then the figures, each from files only. Helpers: workflow/rules/common.smk
+# per case), then the figures, each from files only. Resources from measured runs (2
+# threads): CI levels 5.5 us per particle-step (Case 2, l0 = 8 mm: 72 s for 6,250 steps
+# of 2,080 particles); Case 1 at l0 = 2 mm took 25-30 min, so the largest run, Case 2 at
+# 2 mm (~20k particles, 25,000 steps), ~46 min: runtime 100; mem_mb 1500 above the
+# fluid's 1000 for the structure, the snapshots and the coupling's copies of the state. Helpers: workflow/rules/common.smk
 # (the linter keeps functions out of rule files). Every simulation declares threads: 2 and
 # passes them to numba, as the fluid rules do. A run that stops on a guard (exit code 3)
 # keeps its output and sets status "unstable" in run.json: the comparison and the report
@@ -43,8 +47,8 @@ rule simulate_coupled:
         ENV
     threads: 2
     resources:
-        mem_mb=4000,
-        runtime=360,
+        mem_mb=1500,
+        runtime=100,
     params:
         out=run_folder,
         overrides=coupled_overrides,

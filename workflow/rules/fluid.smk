@@ -2,6 +2,12 @@
 # compare (one rule per study), and the figures. Every simulation declares threads: 2 and
 # passes them to numba: its parallel kernels slow down many times when the cores are
 # oversubscribed, so Snakemake must not start a second fluid run beside one on 2 cores.
+# Resources from measured runs (2 threads, the shared 2-core machine): CI runs cost 5.2 us
+# per particle-step (decay_case2: 92.6 s for 5,000 steps of 3,576 particles); the largest
+# paper run of simulate_fluid (a decay at l0 = 2 mm, ~11-20k particles, 15,000-27,500
+# steps) comes to ~27 min: runtime 60. Peak memory of the benchmark: 235 MB at 15,880
+# particles, 323 MB at 55,690 (mpsfem bench fluid --scaling): mem_mb 1000. The hydrostatic
+# tank at its paper level (l0 = 5 mm, 4,000 steps) ~1.5 min: runtime 10.
 # A run that stops on a guard (exit code 3) keeps its output and sets status "unstable"
 # in run.json: the comparison reports it and the validation gate fails, instead of the
 # workflow stopping before the report is written.
@@ -21,8 +27,8 @@ rule simulate_fluid:
         ENV
     threads: 2
     resources:
-        mem_mb=2000,
-        runtime=240,
+        mem_mb=1000,
+        runtime=60,
     params:
         out=run_folder,
         overrides=study_overrides,
@@ -46,8 +52,8 @@ rule simulate_hydrostatic:
         ENV
     threads: 2
     resources:
-        mem_mb=2000,
-        runtime=60,
+        mem_mb=1000,
+        runtime=10,
     params:
         out=run_folder,
         overrides=study_overrides,

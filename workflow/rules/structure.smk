@@ -1,4 +1,6 @@
-# Structural benchmarks: simulate (mpsfem run), exact reference, comparison.
+# Structural benchmarks: simulate (mpsfem run), exact reference, comparison. Resources
+# from measured runs: the paper's finest, 200,000 steps of 16 elements (dt = 2.5e-6),
+# 15 s in all, 203 MB peak: runtime 5, mem_mb 500.
 
 
 rule simulate_structure:
@@ -13,8 +15,8 @@ rule simulate_structure:
         ENV
     threads: 1
     resources:
-        mem_mb=1000,
-        runtime=30,
+        mem_mb=500,
+        runtime=5,
     params:
         out=run_folder,
     shell:
