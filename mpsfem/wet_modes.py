@@ -102,6 +102,27 @@ to round-off). In deep water and a wide tank (:math:`h, c, B - c \gg L`) a rigid
 :math:`\rho\pi a^2` with :math:`a = L` (Newman, *Marine Hydrodynamics*, MIT Press 1977,
 ch. 4).
 
+Baffle of finite thickness (finite volumes)
+-------------------------------------------
+With ``fluid_thickness`` :math:`t_f > 0` the fluid is bounded by the baffle's two long
+faces at :math:`x = c \mp t_f/2`, :math:`0 \le y \le L`, and by its tip face
+:math:`y = L`, :math:`|x - c| \le t_f/2`: the geometry of a baffle of cells, such as the
+particle model's (:func:`mpsfem.coupling.baffle_particles`: :math:`m` layers of
+:math:`l_0` cells, :math:`t_f = \max(t, 2 l_0)`, whose fluid particles stand from
+:math:`l_0/2` off the faces). The long faces move with :math:`\dot w(y)`, the tip face
+along :math:`y` with the section's rotation, :math:`-(x - c)\,\dot w'(L)` (a plane
+section normal to the deflected centre line). Its flow around the blunt tip has no closed
+series like the line's; :func:`thick_added_mass_matrix` solves the same potential problem
+with cell-centred finite volumes (the five-point scheme on square cells of side
+:math:`d`, Neumann data as face fluxes, :math:`\phi = 0` on the top face; LeVeque,
+*Finite Difference Methods for Ordinary and Partial Differential Equations*, SIAM 2007,
+ch. 3), and, from the cells :math:`d` and :math:`d/2`, :math:`\mathcal A = 2\mathcal A_{d/2}
+- \mathcal A_d` (Richardson extrapolation; the error of each grid is of first order in
+:math:`d` at the edges, where the flux is singular). :math:`\mathcal A_{kl}
+= \rho\int\phi_k\,\partial_n\phi_l` over the moving faces (the fluid's kinetic energy).
+With :math:`t_f = 0` the same scheme cuts the cell links across the line
+:math:`x = c`, :math:`y < L`, and checks the series above.
+
 Free vibration
 --------------
 :meth:`WetCantilever.tip_history` releases the baffle at rest from a given deflection
@@ -117,7 +138,9 @@ import argparse
 import math
 
 import numpy as np
+import scipy.sparse as sparse
 from scipy.linalg import eig, eigh, solve
+from scipy.sparse.linalg import splu
 from scipy.special import jv, polygamma
 
 from mpsfem.reference import (
@@ -138,6 +161,9 @@ N_JUMP = 12
 #: Gauss-Legendre nodes for the smooth integrals (R_pl, the projection of w0), and the
 #: margin over n_cos of the nodes for the moments C_kn.
 N_QUAD = 400
+#: Default finite-volume cell of :func:`thick_added_mass_matrix`, as a fraction of the
+#: baffle's length (the extrapolation also uses half of it).
+FV_CELLS_PER_LENGTH = 100
 
 SIDES = ("both", "left", "right")
 
@@ -248,6 +274,109 @@ def added_mass_matrix(B, h, c, L, rho, sides="both", n_modes=N_MODES, n_cos=N_CO
     return rho * R.T @ solve(S, R, assume_a="pos")
 
 
+def _fv_solution(B, h, c, L, t_f, sides, d, face_velocity, tip_slope):
+    r"""Finite-volume added mass on cells of side ``d`` (module docstring): returns
+    :math:`\rho`-free :math:`\int\phi_k\partial_n\phi_l` for the face profiles
+    ``face_velocity(y)`` (n_shapes, len(y)) and the tip slopes ``tip_slope`` (n_shapes,)."""
+    nx, ny = int(round(B / d)), int(round(h / d))
+    xc, yc = (np.arange(nx) + 0.5) * d, (np.arange(ny) + 0.5) * d
+    X, Y = np.meshgrid(xc, yc, indexing="ij")
+    solid = (np.abs(X - c) < 0.5 * t_f) & (Y < L)
+    if sides == "left":
+        solid |= X > c
+    elif sides == "right":
+        solid |= X < c
+    index = np.full((nx, ny), -1)
+    index[~solid] = np.arange(np.count_nonzero(~solid))
+    n = np.count_nonzero(~solid)
+    line = int(round(c / d))  # the cell face x = c (t_f = 0)
+    rows, cols = [], []
+    diagonal = np.zeros(n)
+
+    def link(a, b, keep):
+        a, b = a[keep], b[keep]
+        rows.extend([a, b])
+        cols.extend([b, a])
+        np.add.at(diagonal, a, -1.0)
+        np.add.at(diagonal, b, -1.0)
+
+    for i in range(nx - 1):
+        keep = (index[i] >= 0) & (index[i + 1] >= 0)
+        if t_f == 0 and i + 1 == line:
+            keep &= yc >= L
+        link(index[i], index[i + 1], keep)
+    for j in range(ny - 1):
+        link(index[:, j], index[:, j + 1], (index[:, j] >= 0) & (index[:, j + 1] >= 0))
+    top = index[:, -1]
+    np.add.at(diagonal, top[top >= 0], -2.0)  # phi = 0 on the top face, d/2 away
+    rows, cols = np.concatenate(rows), np.concatenate(cols)
+    matrix = (sparse.csc_matrix((np.ones(rows.size), (rows, cols)), shape=(n, n))
+              + sparse.diags(diagonal, format="csc"))
+    wet = np.nonzero(yc < L)[0]
+    v = face_velocity(yc[wet])
+    flux = np.zeros((n, v.shape[0]))  # d phi / dn (fluid's outward normal) x face length
+    inside = np.nonzero(np.abs(xc - c) < 0.5 * t_f)[0]
+    left = line - 1 if t_f == 0 else inside[0] - 1
+    right = line if t_f == 0 else inside[-1] + 1
+    if sides in ("both", "left"):
+        flux[index[left, wet]] += v.T * d
+    if sides in ("both", "right"):
+        flux[index[right, wet]] -= v.T * d
+    if t_f > 0 and L < h:
+        above = index[inside, np.searchsorted(yc, L)]
+        flux[above] += (xc[inside] - c)[:, None] * tip_slope[None, :] * d
+    phi = splu(matrix).solve(-flux)
+    return phi.T @ flux
+
+
+def thick_added_mass_matrix(B, h, c, L, fluid_thickness, rho, sides="both",
+                            n_modes=N_MODES, cell=None, shapes=None):
+    r"""Added-mass matrix [kg/m] of a baffle whose faces the fluid meets at
+    :math:`x = c \mp t_f/2`, with a tip face at :math:`y = L` (module docstring, finite
+    volumes and Richardson extrapolation from the cells ``cell`` and ``cell / 2``).
+
+    Parameters as in :func:`added_mass_matrix`, and
+    fluid_thickness : float
+        :math:`t_f \ge 0` [m]; 0 is the line baffle of :func:`added_mass_matrix`.
+    cell : float, optional
+        The coarse cell side [m], default ``L / FV_CELLS_PER_LENGTH``; it must divide
+        B, h, c, L and :math:`c \pm t_f/2` (checked).
+    shapes : callable, optional
+        ``shapes(y)`` the long faces' normal velocity profiles, (n_shapes, len(y)), on a
+        baffle whose sections do not turn (the tip face at rest): e.g. a rigid translation.
+        Default: the dry modes, their sections turning with the slope.
+    """
+    if sides not in SIDES:
+        raise ValueError(f"sides must be one of {SIDES}, got {sides!r}")
+    if sides != "both" and L < h:
+        raise ValueError("a baffle wet on one side only must reach the surface (L >= h): "
+                         "below its tip the fluid would spill over")
+    if not (fluid_thickness >= 0 and 0 < c - 0.5 * fluid_thickness
+            and c + 0.5 * fluid_thickness < B):
+        raise ValueError(f"the baffle (c = {c!r}, thickness {fluid_thickness!r}) must lie "
+                         f"inside the tank of width {B!r}")
+    cell = L / FV_CELLS_PER_LENGTH if cell is None else cell
+    for name, length in (("B", B), ("h", h), ("c", c), ("L", L),
+                         ("c - t_f/2", c - 0.5 * fluid_thickness),
+                         ("c + t_f/2", c + 0.5 * fluid_thickness)):
+        if abs(length / cell - round(length / cell)) > 1e-6:
+            raise ValueError(f"the cell {cell:g} m does not divide {name} = {length:g} m")
+    if shapes is None:
+        beta_L = cantilever_beta_L(n_modes)
+
+        def shapes(y):
+            return cantilever_mode_shape(y[None, :], L, beta_L[:, None])
+
+        slopes = cantilever_mode_shape(L, L, beta_L, 1)
+    else:
+        slopes = np.zeros(shapes(np.array([0.0])).shape[0])
+    geometry = (B, h, c, L, fluid_thickness, sides)
+    coarse = _fv_solution(*geometry, cell, shapes, slopes)
+    refined = _fv_solution(*geometry, 0.5 * cell, shapes, slopes)
+    A = rho * (2.0 * refined - coarse)
+    return 0.5 * (A + A.T)
+
+
 def sloshing_frequencies(B, h, c, L, sides="both", g=9.81):
     r"""First linear sloshing frequencies [Hz] that bound the flow around the baffle,
     :math:`\omega^2 = g k\tanh kh`, :math:`k = \pi/a` (:func:`mpsfem.reference.sloshing_omega`).
@@ -281,6 +410,11 @@ class WetCantilever:
     a1, a2 : float
         Rayleigh coefficients of the beam, :math:`C = a_1M + a_2K` (used only by
         :meth:`tip_history`).
+    fluid_thickness : float
+        0 (the default): the fluid sees the baffle as a line (:func:`added_mass_matrix`);
+        :math:`t_f > 0`: as a baffle of that thickness with a blunt tip
+        (:func:`thick_added_mass_matrix`), e.g. the particle model's :math:`\max(t, 2 l_0)`.
+        The beam's own mass and stiffness keep ``t``.
 
     Attributes
     ----------
@@ -299,7 +433,7 @@ class WetCantilever:
     """
 
     def __init__(self, B, h, c, L, t, E, rho_s, rho, sides="both", a1=0.0, a2=0.0,
-                 n_modes=N_MODES, n_cos=N_COS, n_jump=N_JUMP):
+                 n_modes=N_MODES, n_cos=N_COS, n_jump=N_JUMP, fluid_thickness=0.0):
         self.B, self.h, self.c, self.L = B, h, c, L
         self.t, self.E, self.rho_s, self.rho, self.sides = t, E, rho_s, rho, sides
         self.a1, self.a2 = a1, a2
@@ -309,7 +443,10 @@ class WetCantilever:
         self.omega_dry = self.beta_L**2 * np.sqrt(EI / (rho_s * t * L**4))
         self.M = self.m_s * np.eye(n_modes)
         self.K = self.m_s * np.diag(self.omega_dry**2)
-        self.A = added_mass_matrix(B, h, c, L, rho, sides, n_modes, n_cos, n_jump)
+        self.fluid_thickness = fluid_thickness
+        self.A = (thick_added_mass_matrix(B, h, c, L, fluid_thickness, rho, sides, n_modes)
+                  if fluid_thickness > 0 else
+                  added_mass_matrix(B, h, c, L, rho, sides, n_modes, n_cos, n_jump))
         lam = eigh(self.K, self.M + self.A, eigvals_only=True)
         self.omega = np.sqrt(lam)
         self.f_dry = self.omega_dry / (2.0 * np.pi)
@@ -356,12 +493,13 @@ def density_for_mass_ratio(ratio, B, h, c, L, t, rho, sides="both", **kwargs):
     return A[0, 0] / (ratio * t * L)
 
 
-def describe(B, h, c, L, t, E, rho_s, rho, sides="both", g=9.81):
+def describe(B, h, c, L, t, E, rho_s, rho, sides="both", g=9.81, fluid_thickness=0.0):
     """One line per configuration: dry and wet first frequencies, m_a/m_s, and, with
     gravity (``g > 0``), the free-surface parameter omega_1^2 L_w / g and the sloshing
     frequencies that bound the assumption phi = 0 (exact for ``g = 0``)."""
-    model = WetCantilever(B, h, c, L, t, E, rho_s, rho, sides)
-    line = (f"B={B:g} h={h:g} c={c:g} L={L:g} t={t:g} E={E:g} rho_s={rho_s:g} rho={rho:g} "
+    model = WetCantilever(B, h, c, L, t, E, rho_s, rho, sides, fluid_thickness=fluid_thickness)
+    line = (f"B={B:g} h={h:g} c={c:g} L={L:g} t={t:g} t_f={fluid_thickness:g} E={E:g} "
+            f"rho_s={rho_s:g} rho={rho:g} "
             f"{sides}: f_dry1={model.f_dry[0]:.4f} Hz  f_wet1={model.f[0]:.4f} Hz  "
             f"f_wet2={model.f[1]:.4f} Hz  m_a/m_s={model.mass_ratio:.3f}  "
             f"A11={model.A[0, 0]:.4f} kg/m")
@@ -374,19 +512,23 @@ def describe(B, h, c, L, t, E, rho_s, rho, sides="both", g=9.81):
 
 def main(argv=None):
     """Print :func:`describe` for a configuration, and with ``--ratios`` the baffle
-    densities that give those m_a/m_s, each with its wet frequency."""
+    densities that give those m_a/m_s (of the line baffle), each with its wet frequency;
+    ``--fluid-thickness`` gives the fluid a baffle of that thickness."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     for name in ("B", "h", "c", "L", "t", "E", "rho_s", "rho"):
         parser.add_argument(f"--{name}", type=float, required=True)
     parser.add_argument("--sides", choices=SIDES, default="both")
     parser.add_argument("--g", type=float, default=9.81)
     parser.add_argument("--ratios", type=float, nargs="*", default=[])
+    parser.add_argument("--fluid-thickness", type=float, default=0.0)
     args = parser.parse_args(argv)
     geometry = (args.B, args.h, args.c, args.L, args.t)
-    print(describe(*geometry, args.E, args.rho_s, args.rho, args.sides, args.g))
+    print(describe(*geometry, args.E, args.rho_s, args.rho, args.sides, args.g,
+                   args.fluid_thickness))
     for ratio in args.ratios:
         rho_s = density_for_mass_ratio(ratio, *geometry, args.rho, args.sides)
-        print(describe(*geometry, args.E, rho_s, args.rho, args.sides, args.g))
+        print(describe(*geometry, args.E, rho_s, args.rho, args.sides, args.g,
+                       args.fluid_thickness))
 
 
 if __name__ == "__main__":

@@ -23,6 +23,7 @@ from mpsfem.wet_modes import (
     added_mass_matrix,
     density_for_mass_ratio,
     sloshing_frequencies,
+    thick_added_mass_matrix,
 )
 
 B, C, L, T, E, RHO_S, RHO = 0.609, 0.3045, 0.1148, 0.004, 6.0e6, 1100.0, 917.0
@@ -200,3 +201,70 @@ def test_density_for_mass_ratio_hits_the_ratio():
         rho_s = density_for_mass_ratio(ratio, **SUBMERGED, t=T, rho=RHO)
         model = WetCantilever(**SUBMERGED, t=T, E=E, rho_s=rho_s, rho=RHO)
         assert model.mass_ratio == pytest.approx(ratio, rel=1e-12)
+
+
+# the submerged_baffle scene's tank (tests/scenes/submerged_baffle.toml): cells of 1 mm fit
+SCENE_TANK = dict(B=0.3, h=0.2, c=0.15, L=0.1)
+
+
+@pytest.mark.parametrize("geometry, sides", [(SCENE_TANK, "both"),
+                                             (dict(SCENE_TANK, h=0.08), "left")])
+def test_finite_volumes_of_a_line_baffle_give_the_series(geometry, sides):
+    """The finite volumes of a zero-thickness baffle (cut cell links) solve the problem of
+    the eigenfunction series by another method: the extrapolated matrices agree within
+    0.1 % of A_11 (measured: 1e-5 submerged, the edge-singular Galerkin; the same for the
+    surface-piercing closed form)."""
+    series = added_mass_matrix(**geometry, rho=RHO, sides=sides, n_modes=3)
+    volumes = thick_added_mass_matrix(**geometry, fluid_thickness=0.0, rho=RHO, sides=sides,
+                                      n_modes=3)
+    np.testing.assert_allclose(volumes, series, rtol=0, atol=1e-3 * series[0, 0])
+
+
+@pytest.mark.parametrize("ratio, c_a", [(10.0, 1.14), (5.0, 1.21)])
+def test_thick_plate_in_deep_water_gives_the_rectangle_added_mass(ratio, c_a):
+    """Rigid translation of a baffle of length a and thickness 2b on the floor, in water
+    10 a deep and 20 a wide: by the floor's mirror a rectangle of sides 2a (across the
+    motion) and 2b, whose added mass in unbounded fluid is C_A rho pi a^2 with
+    C_A = 1.14 for a/b = 10 and 1.21 for a/b = 5 (DNV-RP-C205, 2010, Table A-1, from
+    Wendel's conformal maps); the line baffle (b = 0) gives C_A = 1 (Newman 1977). Within
+    1 % on cells of a/10 and a/20 (measured: 1.133 and 1.211; the distant surface lowers
+    it by about 3e-3)."""
+    a = 0.1
+    translation = lambda y: np.ones((1, y.size))  # noqa: E731
+    tank = dict(B=20 * a, h=10 * a, c=10 * a, L=a, rho=RHO, shapes=translation, cell=a / 10)
+    plate = RHO * np.pi * a**2 / 2.0
+    assert thick_added_mass_matrix(fluid_thickness=0.0, **tank)[0, 0] == pytest.approx(
+        plate, rel=2e-3)
+    thick = thick_added_mass_matrix(fluid_thickness=2.0 * a / ratio, **tank)[0, 0]
+    assert thick == pytest.approx(c_a * plate, rel=1e-2)
+
+
+def test_thick_baffle_extrapolation_converges_and_adds_mass():
+    """The scene's baffle as the particles draw it, 10 mm thick: the extrapolations from
+    cells of 2.5 / 1.25 mm and 1 / 0.5 mm differ by less than 0.5 % of A_11 (measured 0.23 %),
+    the matrix is symmetric positive definite, and the thickness adds about a sixth to
+    the line's modal added mass (measured 1.164; 1.09 for a rigid translation)."""
+    line = added_mass_matrix(**SCENE_TANK, rho=RHO, n_modes=3)
+    coarse = thick_added_mass_matrix(**SCENE_TANK, fluid_thickness=0.01, rho=RHO, n_modes=3,
+                                     cell=2.5e-3)
+    fine = thick_added_mass_matrix(**SCENE_TANK, fluid_thickness=0.01, rho=RHO, n_modes=3)
+    np.testing.assert_allclose(coarse, fine, rtol=0, atol=5e-3 * fine[0, 0])
+    np.testing.assert_allclose(fine, fine.T, rtol=1e-12)
+    assert np.all(np.linalg.eigvalsh(fine) > 0.0)
+    assert 1.1 < fine[0, 0] / line[0, 0] < 1.25
+
+
+def test_thick_baffle_misfit_cells_are_refused():
+    with pytest.raises(ValueError, match="does not divide"):
+        thick_added_mass_matrix(**SCENE_TANK, fluid_thickness=0.01, rho=RHO, cell=3e-3)
+
+
+def test_wet_cantilever_with_a_thick_baffle_rings_lower():
+    """The same beam with the fluid seeing a 10 mm baffle: the larger added mass lowers
+    the wet frequency, by 6.2 % at m_a/m_s = 5 (of the line)."""
+    rho_s = density_for_mass_ratio(5.0, **SCENE_TANK, t=0.01, rho=1000.0)
+    line = WetCantilever(**SCENE_TANK, t=0.01, E=1e8, rho_s=rho_s, rho=1000.0)
+    thick = WetCantilever(**SCENE_TANK, t=0.01, E=1e8, rho_s=rho_s, rho=1000.0,
+                          fluid_thickness=0.01)
+    np.testing.assert_allclose(thick.f_dry, line.f_dry, rtol=1e-14)
+    assert thick.f[0] / line.f[0] - 1.0 == pytest.approx(-0.0617, abs=3e-3)
