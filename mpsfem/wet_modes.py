@@ -5,7 +5,8 @@ Model (2D, per unit depth)
 A rectangular tank :math:`0 \le x \le B` holds fluid of density :math:`\rho` to the depth
 :math:`h`. A vertical Euler-Bernoulli cantilever of length :math:`L`, thickness :math:`t`,
 modulus :math:`E` and density :math:`\rho_s` stands at :math:`x = c`, clamped at the floor
-:math:`y = 0`; it is modelled as a line (its thickness is not taken off the fluid). Its
+:math:`y = 0`; it is modelled as a line (its thickness is not taken off the fluid; for a
+baffle of finite thickness see below). Its
 wetted length is :math:`L_w = \min(L, h)`. The fluid fills both compartments, or one of
 them (the other empty; this needs :math:`L \ge h`).
 
