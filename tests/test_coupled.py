@@ -167,14 +167,16 @@ def damped_frequency(t, x, guess):
 @pytest.mark.slow
 @pytest.mark.parametrize("rho_s", [7613.6, 380.7])
 def test_submerged_baffle_vibrates_at_the_wet_frequency_of_potential_flow(tmp_path, rho_s):
-    """The submerged baffle under a step tip load, added-mass scheme (dt_s = 5 ms), at the
-    densities that give modal added-mass ratios of 1 and 20 in linear potential flow with
-    the beam's dry modes (mpsfem.wet_modes, a method independent of the particles). The
-    mean deflection is the static one, P L^3 / (3 E I), within 2 %; the fitted frequency
-    of the first 0.2 s lies within 15 % of the wet frequency of potential flow (measured
-    at l0 = 5 mm: -6.5 % and -11.1 %, the particles' added mass the larger), far from the
-    dry frequency (1.4 and 4.6 times the wet one). The 3 % of a converged comparison is
-    not reached at this resolution."""
+    """The submerged baffle under a step tip load, added-mass scheme (dt_s = 5 ms), at
+    densities that give modal added-mass ratios of about 1 and 20 in linear potential flow
+    with the beam's dry modes (mpsfem.wet_modes, a method independent of the particles)
+    around the baffle of the scene's thickness with its blunt tip (the fluid meets the
+    faces at +-t/2; the line baffle's added mass is 16 % smaller). The mean deflection is
+    the static one, P L^3 / (3 E I), within 2 %; the fitted frequency of the first 0.2 s
+    lies within 6 % of the wet frequency of potential flow (measured at l0 = 5 mm: -3.0 %
+    and -4.3 % at ratios 1.2 and 23; of that, Newmark's period error at omega dt_s of
+    0.4-0.5 is 1.2-2.1 %), far from the dry frequency (1.4 and 4.6 times the wet one).
+    The 3 % of a converged comparison is reached at the ratio of 1 only."""
     from mpsfem.wet_modes import WetCantilever
 
     scene = load_scene(SUBMERGED, [f"structure.rho={rho_s}", "time.end=0.2"])
@@ -182,10 +184,11 @@ def test_submerged_baffle_vibrates_at_the_wet_frequency_of_potential_flow(tmp_pa
     t, tip = read_series(tmp_path / "timeseries.csv", "tip_x")
     s = scene.structure
     length = s.tip[1] - s.root[1]
-    reference = WetCantilever(0.3, 0.2, 0.15, length, s.thickness, s.E, s.rho, scene.fluid.rho)
+    reference = WetCantilever(0.3, 0.2, 0.15, length, s.thickness, s.E, s.rho, scene.fluid.rho,
+                              fluid_thickness=s.thickness)
     frequency, mean = damped_frequency(t, tip, reference.f[0])
     assert mean == pytest.approx(12.5 * length**3 / (3 * s.E * s.I), rel=0.02)
-    assert frequency == pytest.approx(reference.f[0], rel=0.15)
+    assert frequency == pytest.approx(reference.f[0], rel=0.06)
     assert reference.f_dry[0] > 1.3 * reference.f[0]
 
 
