@@ -102,9 +102,10 @@ from . import vtk
 from .coupling import (PressureAverage, baffle_kinematics, baffle_particles, nodal_forces,
                        particle_nodal_forces)
 from .fluid.part import FluidRunner
+from .motion import NoMotion
 from .fluid.settings import RE_LAPLACIAN
 from .geometry import n_dummy_layers
-from .guards import RunStopped
+from .guards import CouplingEnergy, RunStopped
 from .scene import Scene
 from .structure import banded, loads
 from .structure.beam import HALF_BANDWIDTH, local_transverse_mass, rotation
@@ -389,6 +390,10 @@ class CoupledRunner:
         self.applied, self.guess = None, integrator.a.copy()
         self.velocity = integrator.v.copy()
         self.window = []
+        fluid, still = self.scene.fluid, isinstance(self.fluid.motion, NoMotion)
+        self.energy = CouplingEnergy(self.fluid.solver, integrator, self.baffle.weight, fluid.rho,
+                                     fluid.l0, fluid.gravity,
+                                     active=still and not self.scene.structure.loads)
 
     def _move_baffle(self, y, v) -> None:
         """The baffle's particles to the beam state (y, v) (step 5)."""
@@ -496,19 +501,21 @@ class CoupledRunner:
         return not np.all(np.isfinite(self.baffle.part.integrator.y))
 
     def check(self, step: int, t: float) -> None:
-        """The fluid checks itself every step; the beam for non-finite values here (no
-        energy guard: the fluid's work on the beam is not added up)."""
+        """The fluid checks itself every step; the beam for non-finite values here, then
+        the energy the coupling put in (:class:`mpsfem.guards.CouplingEnergy`)."""
         y = self.baffle.part.integrator.y
         bad = np.flatnonzero(~np.isfinite(y))
         if bad.size:
             raise RunStopped(f"step {step}, t = {t:.6g} s: non-finite baffle displacement at "
                              f"dof {int(bad[0])} (node {int(bad[0]) // 3})")
+        self.energy.check(step, t)
 
     def record(self, series, t: float) -> None:
         self.fluid.record(series, t)
         series.add(t, "coupling_residual", self.baffle.residual)
         series.add(t, "interface_load", self.baffle.carried)
         series.add(t, "added_mass_ratio", self.baffle.added_mass_ratio())
+        series.add(t, "energy_gain", self.energy.energy() - self.energy.initial)
         if self.baffle.scheme == "implicit":
             series.add(t, "coupling_iterations", self.baffle.iterations)
         beam = self.baffle.beam
