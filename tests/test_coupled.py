@@ -77,9 +77,10 @@ def test_one_sided_still_water_bends_the_wall_by_the_static_deflection(tmp_path)
 def test_plain_weak_coupling_diverges_for_a_wall_lighter_than_its_added_mass(tmp_path):
     """The seed paper's plain exchange on the same wall (added mass about 4 times its
     own, above the bound 2 of mpsfem.coupled): the load alternates in sign and grows until
-    a guard stops the run (measured: t = 0.29 s). The coupling residual grows with it: its
-    largest value in the last 0.1 s before the stop is more than three times that of
-    t = 0.02-0.1 s (measured: 148 against 26 N/m)."""
+    the coupling-energy guard stops the run (mpsfem.guards.CouplingEnergy; measured:
+    t = 0.08 s). The coupling residual grows with it: its largest value in the last 0.02 s
+    before the stop is more than three times that of the first 0.02 s (measured: 51
+    against 11 N/m)."""
     from mpsfem.guards import RunStopped
 
     scene = load_scene(ONE_SIDED, ['coupling.scheme="plain"'])
@@ -87,9 +88,9 @@ def test_plain_weak_coupling_diverges_for_a_wall_lighter_than_its_added_mass(tmp
         run_scene(scene, tmp_path, None)
     info = json.loads((tmp_path / "run.json").read_text())
     assert info["status"] == "unstable" and info["stopped_at_t"] < 0.5
+    assert "mechanical energy" in info["message"]
     t, residual = read_series(tmp_path / "timeseries.csv", "coupling_residual")
-    early = (t > 0.02) & (t < 0.1)
-    assert residual[t > t[-1] - 0.1].max() > 3.0 * residual[early].max()
+    assert residual[t > t[-1] - 0.02].max() > 3.0 * residual[t <= 0.02].max()
 
 
 STABILITY_POINTS = [

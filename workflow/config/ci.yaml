@@ -180,3 +180,51 @@ coupled:
         tip_amplitude_mm: {value: 50.97, rtol: 0.05}
         tip_period_s: {value: 1.4744, rtol: 0.05}
         fluid_particles: {value: 532, atol: 0}
+
+# The stability map reduced for CI (the layout of workflow/config/paper.yaml): fewer
+# values per axis, the long run shortened to 2 s. Budget: about 2-3 min on 2 cores.
+stability:
+  output_every: 0.008
+  cases:
+    # Case 1 with the tip's vertical displacement recorded too (a soft baffle folds)
+    case1:
+      scene: workflow/scenes/case1.toml
+      depth: 0.0574
+      l0: 0.008
+      probe: tip_x
+      set: {probes: "[{name = \"tip_x\", kind = \"beam_displacement\", node = \"tip\", component = \"x\"}, {name = \"tip_y\", kind = \"beam_displacement\", node = \"tip\", component = \"y\"}]"}
+    slam:
+      scene: tests/scenes/one_sided_wall.toml
+      l0: 0.005
+      probe: tip_x
+      set: {fluid.blocks: "[{min = [0.0, 0.0], max = [0.04, 0.1]}]", fluid.dt: 2.5e-4}
+    wall: {scene: tests/scenes/one_sided_wall.toml, l0: 0.005, probe: tip_x}
+  base: {case: case1, scheme: added_mass, k: 10, courant: 0.1, end: 1.0}
+  panels:
+    stiffness:
+      x: {key: structure.E, label: "baffle modulus E (Pa)", log: true, values: [6.0e+4, 6.0e+6, 2.0e+11]}
+      y: {key: scheme, label: coupling scheme, values: [added_mass]}
+    density:
+      x: {key: structure.rho, label: "baffle density (kg/m$^3$; oil 917)", log: true, values: [91.7, 9170.0]}
+      y: {key: scheme, label: coupling scheme, values: [plain, added_mass]}
+      reference: {y: added_mass}
+    substeps:
+      x: {key: k, label: "fluid steps per structure step k", log: true, values: [2, 50]}
+      y: {key: scheme, label: coupling scheme, values: [added_mass]}
+    courant:
+      x: {key: courant, label: "fluid Courant number $\\sqrt{2gh}\\,\\Delta t_f/l_0$", log: true, values: [0.1, 0.5]}
+      y: {key: fluid.ppe_tol, label: PPE tolerance, log: true, values: [1.0e-8]}
+      reference: {x: 0.1}
+    slam:
+      x: {key: structure.rho, label: "wall density (kg/m$^3$; water 1000)", log: true, values: [1000.0]}
+      y: {key: scheme, label: coupling scheme, values: [plain, added_mass]}
+      settings: {case: slam, end: 0.6}
+      reference: {y: added_mass}
+    drift:
+      x: {key: end, label: "end time (s)", values: [2.0]}
+      y: {key: structure.a1, label: "mass damping $a_1$ (1/s)", values: [0.0]}
+      settings: {case: wall}
+    # the paper config's roll panel (configs merge), reduced to its largest roll
+    roll:
+      points: [[12.0, case1]]
+      settings: {end: 1.0}

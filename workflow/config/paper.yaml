@@ -198,3 +198,68 @@ coupled:
       end: 5.0
       resonance_l0: 0.004
       reference: {folder: data/reference/case3, rms: 0.3, period: 0.1}
+
+# The stability map (workflow/rules/stability.smk): cells derived from the case and test
+# scenes by --set overrides, at a coarse level and short end times. A panel is one pair
+# of axes; its cells are the product of the two axes' values (or the panel's `points`).
+# An axis key is a scene key (structure.E, fluid.ppe_tol, ...) or one of the cell's own
+# settings: case (a scene of `cases`), scheme, k, courant (fluid dt = courant l0 /
+# sqrt(2 g depth)), end. A panel's `reference` names the cell each cell's tip history is
+# compared with (x and/or y; the other coordinate is the cell's own). Budget, measured
+# on 2 cores with 1 numba thread per cell: about 10 min for the whole map (Case 1 at
+# l0 = 8 mm: 11 s per 1.5 s; the 10 s still-tank runs 80 s each).
+stability:
+  output_every: 0.008
+  cases:
+    # Case 1 with the tip's vertical displacement recorded too (a soft baffle folds)
+    case1:
+      scene: workflow/scenes/case1.toml
+      depth: 0.0574
+      l0: 0.008
+      probe: tip_x
+      set: {probes: "[{name = \"tip_x\", kind = \"beam_displacement\", node = \"tip\", component = \"x\"}, {name = \"tip_y\", kind = \"beam_displacement\", node = \"tip\", component = \"y\"}]"}
+    case2: {scene: workflow/scenes/case2.toml, depth: 0.1148, l0: 0.008, probe: tip_x}
+    case3: {scene: workflow/scenes/case3.toml, depth: 0.0574, l0: 0.008, probe: tip_x}
+    # the one-sided wall of the tests (l0 = 5 mm) with its water as a column 4 cm wide:
+    # the column collapses and slams into the wall; half the scene's fluid dt (with it the
+    # front, at 2.1 m/s, stopped on the Courant guard at t = 0.1 s)
+    slam:
+      scene: tests/scenes/one_sided_wall.toml
+      l0: 0.005
+      probe: tip_x
+      set: {fluid.blocks: "[{min = [0.0, 0.0], max = [0.04, 0.1]}]", fluid.dt: 2.5e-4}
+    # the one-sided wall in still water, for the energy drift of a long run (5 s: at
+    # 16 ms per step on the shared machine a 60 s run would take 30 min alone)
+    wall: {scene: tests/scenes/one_sided_wall.toml, l0: 0.005, probe: tip_x}
+  base: {case: case1, scheme: added_mass, k: 10, courant: 0.1, end: 1.5}
+  panels:
+    stiffness:
+      x: {key: structure.E, label: "baffle modulus E (Pa)", log: true, values: [6.0e+4, 6.0e+5, 6.0e+6, 6.0e+7, 6.0e+8, 2.0e+11]}
+      y: {key: scheme, label: coupling scheme, values: [plain, added_mass]}
+      reference: {y: added_mass}
+    density:
+      x: {key: structure.rho, label: "baffle density (kg/m$^3$; oil 917)", log: true, values: [91.7, 275.0, 917.0, 2751.0, 9170.0]}
+      y: {key: scheme, label: coupling scheme, values: [plain, added_mass]}
+      reference: {y: added_mass}
+    substeps:
+      x: {key: k, label: "fluid steps per structure step k", log: true, values: [1, 2, 5, 10, 50]}
+      y: {key: scheme, label: coupling scheme, values: [plain, added_mass]}
+      reference: {x: 1, y: added_mass}
+    courant:
+      x: {key: courant, label: "fluid Courant number $\\sqrt{2gh}\\,\\Delta t_f/l_0$", log: true, values: [0.05, 0.1, 0.2, 0.5]}
+      y: {key: fluid.ppe_tol, label: PPE tolerance, log: true, values: [1.0e-8, 1.0e-5, 1.0e-3]}
+      reference: {x: 0.05, y: 1.0e-8}
+    roll:
+      x: {key: motion.amplitude_deg, label: "roll amplitude (deg)", values: [2.0, 4.0, 8.0, 12.0]}
+      y: {key: case, label: case, values: [case1, case3]}
+      points: [[4.0, case1], [8.0, case1], [12.0, case1], [2.0, case3], [4.0, case3]]
+      settings: {end: 3.0}
+    slam:
+      x: {key: structure.rho, label: "wall density (kg/m$^3$; water 1000)", log: true, values: [500.0, 1000.0, 5000.0]}
+      y: {key: scheme, label: coupling scheme, values: [plain, added_mass]}
+      settings: {case: slam, end: 0.6}
+      reference: {y: added_mass}
+    drift:
+      x: {key: end, label: "end time (s)", values: [5.0]}
+      y: {key: structure.a1, label: "mass damping $a_1$ (1/s)", values: [0.0, 300.0]}
+      settings: {case: wall}

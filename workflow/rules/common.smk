@@ -21,6 +21,8 @@ wildcard_constraints:
     fig="fig[0-9]+",
     l0="[0-9.e+-]+",
     study="[A-Za-z0-9_]+",
+    panel="[A-Za-z0-9_]+",
+    cell="[A-Za-z0-9_.+=-]+",
 
 
 def fmt_dt(dt):
@@ -115,6 +117,8 @@ def paper_generated():
         "paper/generated/table_cases_structure.tex",
         "paper/generated/table_validation.tex",
         "paper/generated/runs.tex",
+        "paper/generated/table_stability.tex",
+        "paper/generated/stability.tex",
     ]
 
 
@@ -494,11 +498,117 @@ def coupled_metrics():
     return [f"{RUNS}/coupled/{case}/metrics.json" for case in COUPLED_CASES]
 
 
+# --------------------------------------------------------------------------- stability
+# The stability map. A cell is one run under {RUNS}/stability/<panel>/<cell>/, the scene of
+# its case with --set overrides; its name holds its two coordinates.
+STABILITY = config["stability"]
+STABILITY_PANELS = STABILITY["panels"]
+
+
+def stability_points(panel):
+    """The (x, y) coordinates of a panel's cells: its `points`, else the axes' product."""
+    p = STABILITY_PANELS[panel]
+    if "points" in p:
+        return [tuple(point) for point in p["points"]]
+    return [(x, y) for y in p["y"]["values"] for x in p["x"]["values"]]
+
+
+def stability_cell_name(panel, x, y):
+    """The folder of a cell: its axes' keys and values, e.g. structure.E_6e+07__scheme_plain."""
+    p = STABILITY_PANELS[panel]
+    value = lambda v: f"{v:g}" if isinstance(v, (int, float)) else str(v)
+    return f"{p['x']['key']}_{value(x)}__{p['y']['key']}_{value(y)}"
+
+
+def stability_cells():
+    """(panel, cell name, x, y) of every cell of the map, panel by panel."""
+    return [(panel, stability_cell_name(panel, x, y), x, y)
+            for panel in STABILITY_PANELS for x, y in stability_points(panel)]
+
+
+def stability_cell(panel, cell):
+    """The settings of one cell: the map's base, the panel's settings, the two axes'
+    values (scene keys among them go to `set`), and the case's scene, spacing and probe."""
+    p = STABILITY_PANELS[panel]
+    for name_panel, name, x, y in stability_cells():
+        if name_panel == panel and name == cell:
+            break
+    else:
+        raise ValueError(f"{panel}/{cell} is no cell of the stability map")
+    settings = {**STABILITY["base"], **p.get("settings", {})}
+    scene_set = {}
+    for axis, value in (("x", x), ("y", y)):
+        key = p[axis]["key"]
+        if key in ("case", "scheme", "k", "courant", "end"):
+            settings[key] = value
+        else:
+            scene_set[key] = value
+    case = STABILITY["cases"][settings["case"]]
+    return {**settings, **case, "set": {**case.get("set", {}), **scene_set},
+            "panel": panel, "cell": cell, "x": x, "y": y}
+
+
+def stability_override_items(c):
+    """The --set items of a cell: spacing; for a tank case the fluid dt of its Courant
+    number and the block on the lattice (a test scene keeps its own dt and blocks);
+    structure dt = k fluid dt, the coupling table, end, sampling, no snapshots, the
+    cell's own set."""
+    import math
+    import tomllib
+
+    items = [f"fluid.l0={c['l0']:.12g}"]
+    if "depth" in c:
+        dt = float(f"{c['courant'] * c['l0'] / math.sqrt(2 * 9.81 * c['depth']):.3g}")
+        items += [f"fluid.dt={dt:.12g}",
+                  f"fluid.blocks={tank_blocks(COUPLED['tank'], c['depth'], c['l0'], 0)}"]
+    else:
+        with open(c["scene"], "rb") as scene:
+            dt = float(c["set"].get("fluid.dt", tomllib.load(scene)["fluid"]["dt"]))
+    items += [
+        f"structure.dt={c['k'] * dt:.12g}",
+        f'coupling={{k = {c["k"]}, scheme = "{c["scheme"]}"}}',
+        f"time.end={c['end']}",
+        f"output.every={STABILITY['output_every']}",
+        "output.snapshots=[]",
+    ]
+    items += [f"{key}={value}" for key, value in c["set"].items()]
+    return items
+
+
+def stability_run(panel, cell, name="run.json"):
+    return f"{RUNS}/stability/{panel}/{cell}/{name}"
+
+
+def stability_runs(name="run.json"):
+    return [stability_run(panel, cell, name) for panel, cell, _, _ in stability_cells()]
+
+
+# Input and params functions of the stability rules (they take the job's wildcards).
+def stability_scene(wildcards):
+    return stability_cell(wildcards.panel, wildcards.cell)["scene"]
+
+
+def stability_overrides(wildcards):
+    items = stability_override_items(stability_cell(wildcards.panel, wildcards.cell))
+    return " ".join(f"--set {shlex.quote(item)}" for item in items)
+
+
+def stability_settings():
+    """Every cell's settings, in map order (for the table script)."""
+    return [stability_cell(panel, cell) for panel, cell, _, _ in stability_cells()]
+
+
+def stability_figures():
+    return [f"{FIGURES}/stability_map.png", f"{FIGURES}/stability_table.csv",
+            f"{FIGURES}/stability_table.md"]
+
+
 def all_targets():
     return (
         structure_figures()
         + fluid_figures()
         + coupled_figures()
+        + stability_figures()
         + [f"{FIGURES}/validation.md", f"{RUNS}/validation.passed"]
         + paper_generated()
     )

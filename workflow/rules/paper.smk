@@ -199,7 +199,7 @@ rule paper:
         ms="paper/ms.tex",
         bib="paper/refs.bib",
         generated=MANUSCRIPT_GENERATED,
-        figures=structure_figures() + fluid_figures() + COUPLED_FIGURES,
+        figures=structure_figures() + fluid_figures() + COUPLED_FIGURES + stability_figures(),
     output:
         "paper/ms.pdf",
     log:
@@ -213,3 +213,18 @@ rule paper:
         " Every figure, table and number is built without it.' | tee {log} >&2; exit 1; fi;"
         " latexmk -pdf -cd -interaction=nonstopmode -halt-on-error {input.ms}"
         " > {log} 2>&1 || (tail -n 40 {log} >&2; exit 1)"
+
+
+rule paper_table_stability:
+    input:
+        table=f"{FIGURES}/stability_table.csv",
+    output:
+        table="paper/generated/table_stability.tex",
+        numbers="paper/generated/stability.tex",
+    log:
+        f"{RUNS}/logs/paper_table_stability.log",
+    conda:
+        ENV
+    threads: 1
+    script:
+        "../scripts/paper_table_stability.py"

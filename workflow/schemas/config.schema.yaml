@@ -288,3 +288,48 @@ properties:
                     value: {type: integer, minimum: 0}
                     atol: {type: integer, minimum: 0}
                 status: {type: string, enum: [ok, unstable, error]}
+  stability:
+    type: object
+    description: >
+      the stability map: cells derived from the case and test scenes by --set overrides
+      (workflow/rules/stability.smk); a panel is a pair of axes, its cells the product of
+      their values or its `points`.
+    required: [output_every, cases, base, panels]
+    additionalProperties: false
+    properties:
+      output_every: {type: number, exclusiveMinimum: 0, description: probe sampling interval (s)}
+      cases:
+        type: object
+        description: the scenes a cell may start from
+        additionalProperties:
+          type: object
+          required: [scene, l0, probe]
+          additionalProperties: false
+          properties:
+            scene: {type: string}
+            depth: {type: number, exclusiveMinimum: 0, description: "fluid depth (m): the block is re-made on the l0 lattice of the coupled tank (coupled.tank); without it the scene's blocks stay"}
+            l0: {type: number, exclusiveMinimum: 0}
+            probe: {type: string, description: the tip probe compared between cells}
+            set: {type: object, description: further --set items of the case}
+      base:
+        type: object
+        description: every cell's settings before its panel's and axes' values
+        required: [case, scheme, k, courant, end]
+        properties:
+          case: {type: string}
+          scheme: {enum: [plain, added_mass, implicit, low_pass]}
+          k: {type: integer, minimum: 1}
+          courant: {type: number, exclusiveMinimum: 0}
+          end: {type: number, exclusiveMinimum: 0}
+      panels:
+        type: object
+        additionalProperties:
+          type: object
+          required: [x, y]
+          additionalProperties: false
+          properties:
+            x: {type: object, required: [key, label, values], additionalProperties: false, properties: {key: {type: string}, label: {type: string}, log: {type: boolean}, values: {type: array, minItems: 1}}}
+            y: {type: object, required: [key, label, values], additionalProperties: false, properties: {key: {type: string}, label: {type: string}, log: {type: boolean}, values: {type: array, minItems: 1}}}
+            points: {type: array, items: {type: array, minItems: 2, maxItems: 2}}
+            settings: {type: object, description: the panel's own settings (case, end, ...)}
+            reference: {type: object, description: "the reference cell's x and/or y (the other coordinate is the cell's own)", additionalProperties: false, properties: {x: {}, y: {}}}
