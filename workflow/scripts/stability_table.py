@@ -2,8 +2,9 @@ r"""figures/stability_table.{csv,md}: the outcome of every cell of the stability
 
 Per cell (one row): its panel and coordinates, the run's settings, its status in run.json
 (``ok``, or ``unstable`` with the guard's message), the guard that fired (named from the
-message, :data:`GUARDS`) and when, the largest tip displacement, the mean added-mass
-ratio of the scheme's estimate (the added-mass scheme only: the plain exchange computes
+message, :data:`GUARDS`) and when, the largest tip displacement (and its largest drop
+where the case records the tip's vertical displacement ``tip_y``: a soft baffle folds),
+the mean added-mass ratio of the scheme's estimate (the added-mass scheme only: the plain exchange computes
 none), the energy gain of a tank at rest (``energy_gain``, :class:`mpsfem.guards.
 CouplingEnergy`: the mechanical energy at the end over its initial value), the error
 against the panel's reference cell and the wall time of the time loop.
@@ -79,6 +80,7 @@ def main(snakemake):
         info = json.loads(Path(info_path).read_text())
         frame = pd.read_csv(series)
         tip = frame[frame.quantity == c["probe"]]["value"].to_numpy()
+        drop = frame[frame.quantity == "tip_y"]["value"].to_numpy()
         ratio = frame[frame.quantity == "added_mass_ratio"]["value"].to_numpy()
         with open(c["scene"], "rb") as scene:
             still = "motion" not in tomllib.load(scene)
@@ -96,6 +98,7 @@ def main(snakemake):
             "guard": guard_name(message) if stopped else "",
             "stopped_at_t": info.get("stopped_at_t", float("nan")) if stopped else float("nan"),
             "tip_max_mm": 1e3 * float(np.abs(tip).max()) if tip.size else float("nan"),
+            "tip_drop_mm": -1e3 * float(drop.min()) if drop.size else float("nan"),
             "added_mass_ratio": float(ratio.mean()) if c["scheme"] == "added_mass" and ratio.size
             else float("nan"),
             "energy_gain_mJ": 1e3 * float(gain[-1]) if still and gain.size else float("nan"),
