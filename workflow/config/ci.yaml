@@ -228,3 +228,7 @@ stability:
     roll:
       points: [[12.0, case1]]
       settings: {end: 1.0}
+    # the paper config's undamped density axis, reduced to the plain exchange on either
+    # side of its bound
+    undamped:
+      points: [[2751.0, plain], [27510.0, plain]]

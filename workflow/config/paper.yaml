@@ -245,6 +245,13 @@ stability:
       x: {key: k, label: "fluid steps per structure step k", log: true, values: [1, 2, 5, 10, 50]}
       y: {key: scheme, label: coupling scheme, values: [plain, added_mass]}
       reference: {x: 1, y: added_mass}
+    # the density axis without the baffle's damping (a2 = 0): the bound of the plain
+    # exchange against the theory of mpsfem.coupled
+    undamped:
+      x: {key: structure.rho, label: "baffle density (kg/m$^3$; oil 917), $a_2 = 0$", log: true, values: [917.0, 2751.0, 9170.0, 27510.0]}
+      y: {key: scheme, label: coupling scheme, values: [plain, added_mass]}
+      set: {structure.a2: 0.0}
+      reference: {y: added_mass}
     courant:
       x: {key: courant, label: "fluid Courant number $\\sqrt{2gh}\\,\\Delta t_f/l_0$", log: true, values: [0.05, 0.1, 0.2, 0.5]}
       y: {key: fluid.ppe_tol, label: PPE tolerance, log: true, values: [1.0e-8, 1.0e-5, 1.0e-3]}

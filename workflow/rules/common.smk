@@ -528,7 +528,8 @@ def stability_cells():
 
 def stability_cell(panel, cell):
     """The settings of one cell: the map's base, the panel's settings, the two axes'
-    values (scene keys among them go to `set`), and the case's scene, spacing and probe."""
+    values (scene keys among them go to `set`, after the panel's own `set`), and the
+    case's scene, spacing and probe."""
     p = STABILITY_PANELS[panel]
     for name_panel, name, x, y in stability_cells():
         if name_panel == panel and name == cell:
@@ -536,7 +537,7 @@ def stability_cell(panel, cell):
     else:
         raise ValueError(f"{panel}/{cell} is no cell of the stability map")
     settings = {**STABILITY["base"], **p.get("settings", {})}
-    scene_set = {}
+    scene_set = dict(p.get("set", {}))
     for axis, value in (("x", x), ("y", y)):
         key = p[axis]["key"]
         if key in ("case", "scheme", "k", "courant", "end"):

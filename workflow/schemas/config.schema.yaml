@@ -332,4 +332,5 @@ properties:
             y: {type: object, required: [key, label, values], additionalProperties: false, properties: {key: {type: string}, label: {type: string}, log: {type: boolean}, values: {type: array, minItems: 1}}}
             points: {type: array, items: {type: array, minItems: 2, maxItems: 2}}
             settings: {type: object, description: the panel's own settings (case, end, ...)}
+            set: {type: object, description: "the panel's own --set items (scene keys)"}
             reference: {type: object, description: "the reference cell's x and/or y (the other coordinate is the cell's own)", additionalProperties: false, properties: {x: {}, y: {}}}

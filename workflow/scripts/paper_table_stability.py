@@ -4,15 +4,15 @@ and the numbers the manuscript's stability section quotes, as macros.
 
 Macros (n/a where the configuration has no such cell):
 
-- ``\StabilityCells``, ``\StabilityCompleted``, ``\StabilityWallMinutes``: cells of the
+- ``\StabilityCells``, ``\StabilityCompleted``, ``\StabilityLoopMinutes``: cells of the
   map, how many reached their end, the sum of the time loops' wall times (min);
 - per panel P (CamelCase): ``\StabilityCellsP``, ``\StabilityCompletedP`` and
   ``\StabilityStopsP``, the stopped cells as "x, y: guard at t s";
-- the plain exchange on the density axis: ``\StabilityPlainStableDensity`` (the
-  lightest baffle with which it completes) and ``\StabilityPlainUnstableDensity`` (the
-  heaviest with which it stops), with the mean added-mass ratios the added-mass scheme
-  estimates for the same baffles, ``\StabilityPlainStableRatio`` and
-  ``\StabilityPlainUnstableRatio``;
+- the plain exchange on the density panels P (density, undamped):
+  ``\StabilityPPlainUnstable`` (the heaviest baffle, kg/m^3, with which it stops) and
+  ``\StabilityPPlainStable`` (the lightest with which it completes), with the mean
+  added-mass ratios the added-mass scheme estimates for the same baffles,
+  ``\StabilityPPlainUnstableRatio`` and ``\StabilityPPlainStableRatio``;
 - the long runs in a tank at rest: ``\StabilityDriftEnd`` (s) and
   ``\StabilityDriftGain`` (the energy gains at the end, mJ/m, one per cell).
 """
@@ -33,26 +33,32 @@ def value(text) -> str:
         return tex(text)
 
 
+def text(value) -> str:
+    """An axis value in running text: a number as %g, a name escaped."""
+    try:
+        return f"{float(value):g}"
+    except ValueError:
+        return tex(value)
+
+
 def outcome(row) -> str:
     if row.status == "ok":
         return "completed"
     return f"{tex(row.guard)} at {float(row.stopped_at_t):.3g} s"
 
 
-def plain_bound(table):
-    """(density, ratio) of the lightest baffle the plain exchange completes with and of
-    the heaviest it stops with, on the density panel (None where there is none)."""
-    density = table[table.panel == "density"]
-    plain = density[density.scheme == "plain"]
-    estimate = density[density.scheme == "added_mass"].set_index("x")["added_mass_ratio"]
-    stable = plain[plain.status == "ok"]
-    unstable = plain[plain.status != "ok"]
-    pick = lambda rows, f: None if rows.empty else f(rows.x.astype(float))
+def plain_bound(table, panel):
+    """(density, ratio) of the heaviest baffle the plain exchange stops with and of the
+    lightest it completes with, on a density panel (None and NaN where there is none):
+    the ratio is the mean estimate of the added-mass cell of the same density."""
+    rows = table[table.panel == panel]
+    plain = rows[rows.scheme == "plain"]
+    estimate = dict(zip(rows[rows.scheme == "added_mass"].x.astype(float),
+                        rows[rows.scheme == "added_mass"].added_mass_ratio))
     out = []
-    for rows, f in ((stable, min), (unstable, max)):
-        x = pick(rows, f)
-        ratio = estimate.get(x, math.nan) if x is not None else math.nan
-        out.append((x, ratio))
+    for cells, pick in ((plain[plain.status != "ok"], max), (plain[plain.status == "ok"], min)):
+        x = pick(cells.x.astype(float)) if len(cells) else None
+        out.append((x, estimate.get(x, math.nan) if x is not None else math.nan))
     return out
 
 
@@ -90,21 +96,20 @@ def main(snakemake):
     macros = {
         "StabilityCells": str(len(table)),
         "StabilityCompleted": str(int((table.status == "ok").sum())),
-        "StabilityWallMinutes": fixed(table.wall_s.sum() / 60.0, ".1f"),
+        "StabilityLoopMinutes": fixed(table.wall_s.sum() / 60.0, ".1f"),
     }
     for panel, rows in table.groupby("panel", sort=False):
         name = camel(panel)
         macros[f"StabilityCells{name}"] = str(len(rows))
         macros[f"StabilityCompleted{name}"] = str(int((rows.status == "ok").sum()))
-        stops = [f"{tex(r.x)}, {tex(r.y)}: {outcome(r)}" for r in rows.itertuples()
+        stops = [f"{text(r.x)}, {text(r.y)}: {outcome(r)}" for r in rows.itertuples()
                  if r.status != "ok"]
         macros[f"StabilityStops{name}"] = spoken_list(stops) if stops else "none"
-    (stable, stable_ratio), (unstable, unstable_ratio) = plain_bound(table)
-    macros["StabilityPlainStableDensity"] = NOT_AVAILABLE if stable is None else f"{stable:g}"
-    macros["StabilityPlainUnstableDensity"] = (NOT_AVAILABLE if unstable is None
-                                               else f"{unstable:g}")
-    macros["StabilityPlainStableRatio"] = fixed(stable_ratio, ".2g")
-    macros["StabilityPlainUnstableRatio"] = fixed(unstable_ratio, ".2g")
+    for panel in ("density", "undamped"):
+        name = camel(panel)
+        for side, (x, ratio) in zip(("Unstable", "Stable"), plain_bound(table, panel)):
+            macros[f"Stability{name}Plain{side}"] = NOT_AVAILABLE if x is None else f"{x:g}"
+            macros[f"Stability{name}Plain{side}Ratio"] = fixed(ratio, ".3g")
     drift = table[table.panel == "drift"]
     macros["StabilityDriftEnd"] = (spoken_list(sorted({f"{float(x):g}" for x in drift.x}))
                                    if len(drift) else NOT_AVAILABLE)

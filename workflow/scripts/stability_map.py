@@ -5,6 +5,7 @@ guard) and the time it fired; read from the table of rule stability_table."""
 import math
 
 import matplotlib.pyplot as plt
+from matplotlib.ticker import NullFormatter
 import pandas as pd
 from _common import start
 
@@ -23,6 +24,14 @@ MARKERS = {
     "other": ("h", "0.0", "stopped: other"),
 }
 """Marker, colour and legend text of each outcome (the guard names of stability_table)."""
+
+
+def _same(value, text) -> bool:
+    """Whether an axis value and a table entry are the same name or number."""
+    try:
+        return float(value) == float(text)
+    except (TypeError, ValueError):
+        return str(value) == text
 
 
 def coordinate(values, text):
@@ -46,7 +55,9 @@ def main(snakemake):
     seen = set()
     for ax, (name, panel) in zip(axes.flat, panels.items()):
         cells = table[table.panel == name]
-        xs, ys = panel["x"]["values"], panel["y"]["values"]
+        # the axes' values that the panel's cells take, in the axes' order
+        xs = [v for v in panel["x"]["values"] if any(_same(v, c) for c in cells.x)]
+        ys = [v for v in panel["y"]["values"] if any(_same(v, c) for c in cells.y)]
         for _, cell in cells.iterrows():
             x, y = coordinate(xs, cell.x), coordinate(ys, cell.y)
             marker, colour, label = MARKERS.get(cell.guard, MARKERS["other"])
@@ -59,16 +70,17 @@ def main(snakemake):
         ax.set_title(name, fontsize=8)
         ax.set_xlabel(panel["x"]["label"], fontsize=7)
         ax.set_ylabel(panel["y"]["label"], fontsize=7)
-        if panel["x"].get("log"):
-            ax.set_xscale("log")
-        if all(isinstance(v, str) for v in ys):
-            ax.set_yticks(range(len(ys)), ys, fontsize=7)
-            ax.set_ylim(-0.5, len(ys) - 0.5)
-        elif panel["y"].get("log"):
-            ax.set_yscale("log")
-        if all(isinstance(v, str) for v in xs):
-            ax.set_xticks(range(len(xs)), xs, fontsize=7)
-            ax.set_xlim(-0.5, len(xs) - 0.5)
+        for axis, spec, values in ((ax.xaxis, panel["x"], xs), (ax.yaxis, panel["y"], ys)):
+            set_scale = ax.set_xscale if axis is ax.xaxis else ax.set_yscale
+            if all(isinstance(v, str) for v in values):
+                axis.set_ticks(range(len(values)), values)
+                (ax.set_xlim if axis is ax.xaxis else ax.set_ylim)(-0.5, len(values) - 0.5)
+                continue
+            if spec.get("log"):
+                set_scale("log")
+            axis.set_ticks(values, [f"{v:g}" for v in values])
+            axis.set_minor_formatter(NullFormatter())
+        ax.margins(0.15)
         ax.tick_params(labelsize=7)
     for ax in list(axes.flat)[n:]:
         ax.axis("off")
