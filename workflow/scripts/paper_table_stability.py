@@ -6,8 +6,8 @@ Macros (n/a where the configuration has no such cell):
 
 - ``\StabilityCells``, ``\StabilityCompleted``, ``\StabilityLoopMinutes``: cells of the
   map, how many reached their end, the sum of the time loops' wall times (min);
-- per panel P (CamelCase): ``\StabilityCellsP``, ``\StabilityCompletedP`` and
-  ``\StabilityStopsP``, the stopped cells as "x, y: guard at t s";
+- per panel P (CamelCase): ``\StabilityStopsP``, the stopped cells as "x, y: guard at
+  t s", and ``\StabilityErrorsP``, "x, y: error" of the cells with a reference;
 - the plain exchange on the density panels P (density, undamped):
   ``\StabilityPPlainUnstable`` (the heaviest baffle, kg/m^3, with which it stops) and
   ``\StabilityPPlainStable`` (the lightest with which it completes), with the mean
@@ -67,18 +67,19 @@ def main(snakemake):
     table = pd.read_csv(snakemake.input.table, keep_default_na=False,
                         dtype={"x": str, "y": str})
     for column in ("stopped_at_t", "error", "wall_s", "energy_gain_mJ", "added_mass_ratio",
-                   "tip_max_mm"):
+                   "tip_max_mm", "tip_drop_mm"):
         table[column] = pd.to_numeric(table[column], errors="coerce")
-    header = (r"panel & $x$ & $y$ & outcome & tip max (mm) & $\hat m_a/m_s$ & error"
-              r" & wall (s) \\")
-    columns = ("@{}" + ragged(r"0.10\textwidth") + "rr" + ragged(r"0.22\textwidth")
-               + "rrrr@{}")
+    header = (r"panel & $x$ & $y$ & outcome & tip max (mm) & tip drop (mm)"
+              r" & $\hat m_a/m_s$ & error & wall (s) \\")
+    columns = ("@{}" + ragged(r"0.09\textwidth") + "rr" + ragged(r"0.20\textwidth")
+               + "rrrrr@{}")
     lines = ["% Written by the workflow (workflow/scripts/paper_table_stability.py): do not edit.",
              r"\begingroup\footnotesize\setlength{\tabcolsep}{3pt}",
              r"\begin{longtable}{" + columns + "}",
              r"\caption{The stability map (Fig.~\ref{fig:stabilitymap}): per cell its two"
              r" coordinates, its outcome (completed, or the guard that stopped it and when),"
-             r" the largest tip displacement, the added-mass ratio of the added-mass scheme's"
+             r" the largest tip displacement and, for Case~1, the largest drop of the tip,"
+             r" the added-mass ratio of the added-mass scheme's"
              r" estimate, the relative RMS error of the tip history against the panel's"
              r" reference cell, and the wall time of the time loop. Written from"
              r" \texttt{figures/stability\_table.csv}.}\label{tab:stability}\\",
@@ -88,7 +89,8 @@ def main(snakemake):
     for row in table.itertuples():
         lines.append(" & ".join([
             tex(row.panel), value(row.x), value(row.y), outcome(row),
-            fixed(row.tip_max_mm, ".3g"), fixed(row.added_mass_ratio, ".3g"),
+            fixed(row.tip_max_mm, ".3g"), fixed(row.tip_drop_mm, ".3g"),
+            fixed(row.added_mass_ratio, ".3g"),
             fixed(row.error, ".2g"), fixed(row.wall_s, ".0f")]) + r" \\")
     lines += [r"\end{longtable}", r"\endgroup"]
     Path(snakemake.output.table).write_text("\n".join(lines) + "\n")
@@ -100,11 +102,12 @@ def main(snakemake):
     }
     for panel, rows in table.groupby("panel", sort=False):
         name = camel(panel)
-        macros[f"StabilityCells{name}"] = str(len(rows))
-        macros[f"StabilityCompleted{name}"] = str(int((rows.status == "ok").sum()))
         stops = [f"{text(r.x)}, {text(r.y)}: {outcome(r)}" for r in rows.itertuples()
                  if r.status != "ok"]
         macros[f"StabilityStops{name}"] = spoken_list(stops) if stops else "none"
+        errors = [f"{text(r.x)}, {text(r.y)}: {r.error:.2g}" for r in rows.itertuples()
+                  if math.isfinite(r.error)]
+        macros[f"StabilityErrors{name}"] = spoken_list(errors) if errors else NOT_AVAILABLE
     for panel in ("density", "undamped"):
         name = camel(panel)
         for side, (x, ratio) in zip(("Unstable", "Stable"), plain_bound(table, panel)):

@@ -78,7 +78,8 @@ def main(snakemake):
                 continue
             if spec.get("log"):
                 set_scale("log")
-            axis.set_ticks(values, [f"{v:g}" for v in values])
+            axis.set_ticks(values, [f"{v:.3g}" for v in values],
+                           rotation=30 if axis is ax.xaxis and len(values) > 4 else 0)
             axis.set_minor_formatter(NullFormatter())
         ax.margins(0.15)
         ax.tick_params(labelsize=7)
