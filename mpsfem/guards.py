@@ -54,9 +54,9 @@ class CouplingEnergy:
     interface load (the added-mass instability, :mod:`mpsfem.coupled`); the guard stops the
     run when :math:`E(t) - E(0)` exceeds ``GUARDS.coupling_energy`` times the fluid's
     initial potential energy above its lowest particle, a margin above the particle
-    method's own fluctuation of :math:`E` (a few parts in ten thousand of that energy on
-    the still-water wall of the tests). A tank that moves does work on the system that
-    is not added up: the guard is then off (``active`` false).
+    method's own fluctuation of :math:`E` (tests/test_stability_guards.py). A tank that
+    moves, or a load on the beam, does work on the system that is not added up: the
+    guard is then off (``active`` false).
     """
 
     def __init__(self, fluid_solver, integrator, weight, rho: float, l0: float, gravity,

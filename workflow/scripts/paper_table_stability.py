@@ -13,8 +13,15 @@ Macros (n/a where the configuration has no such cell):
   ``\StabilityPPlainStable`` (the lightest with which it completes), with the mean
   added-mass ratios the added-mass scheme estimates for the same baffles,
   ``\StabilityPPlainUnstableRatio`` and ``\StabilityPPlainStableRatio``;
-- the long runs in a tank at rest: ``\StabilityDriftEnd`` (s) and
-  ``\StabilityDriftGain`` (the energy gains at the end, mJ/m, one per cell).
+- ``\StabilityBaseEnd``, ``\StabilityRollEnd``, ``\StabilitySlamEnd`` (s): the end
+  times of the stiffness, roll and slam panels; ``\StabilityTankSpacing`` (mm): the
+  spacing of the tank cells;
+- ``\StabilitySoftestDrop``: the largest drop of the tip (mm) of the softest baffle of
+  the stiffness panel with the added-mass scheme;
+- the long runs in a tank at rest: ``\StabilityDriftEnd`` (s), ``\StabilityDriftGain``
+  (the energy gains at the end or the stop, mJ/m, one per cell), the wall time of one
+  fluid step (``\StabilityDriftStepMs``, ms) and what a 60 s run would take at that rate
+  (``\StabilityDriftMinuteCost``, min).
 """
 
 import math
@@ -28,7 +35,7 @@ from paper_tex import NOT_AVAILABLE, camel, fixed, macro_lines, ragged, sci, spo
 def value(text) -> str:
     """An axis value for the table: a number in math mode, a name as text."""
     try:
-        return sci(float(text))
+        return sci(float(text), 4)
     except ValueError:
         return tex(text)
 
@@ -67,11 +74,11 @@ def main(snakemake):
     table = pd.read_csv(snakemake.input.table, keep_default_na=False,
                         dtype={"x": str, "y": str})
     for column in ("stopped_at_t", "error", "wall_s", "energy_gain_mJ", "added_mass_ratio",
-                   "tip_max_mm", "tip_drop_mm"):
+                   "tip_max_mm", "tip_drop_mm", "steps", "fluid_dt", "end", "l0"):
         table[column] = pd.to_numeric(table[column], errors="coerce")
     header = (r"panel & $x$ & $y$ & outcome & tip max (mm) & tip drop (mm)"
               r" & $\hat m_a/m_s$ & error & wall (s) \\")
-    columns = ("@{}" + ragged(r"0.09\textwidth") + "rr" + ragged(r"0.20\textwidth")
+    columns = ("@{}" + ragged(r"0.08\textwidth") + "rr" + ragged(r"0.15\textwidth")
                + "rrrrr@{}")
     lines = ["% Written by the workflow (workflow/scripts/paper_table_stability.py): do not edit.",
              r"\begingroup\footnotesize\setlength{\tabcolsep}{3pt}",
@@ -113,7 +120,21 @@ def main(snakemake):
         for side, (x, ratio) in zip(("Unstable", "Stable"), plain_bound(table, panel)):
             macros[f"Stability{name}Plain{side}"] = NOT_AVAILABLE if x is None else f"{x:g}"
             macros[f"Stability{name}Plain{side}Ratio"] = fixed(ratio, ".3g")
+    for name, panel in (("Base", "stiffness"), ("Roll", "roll"), ("Slam", "slam")):
+        rows = table[table.panel == panel]
+        macros[f"Stability{name}End"] = (spoken_list(sorted({f"{e:g}" for e in rows.end}))
+                                         if len(rows) else NOT_AVAILABLE)
+    tank = table[table.case.str.startswith("case")]
+    macros["StabilityTankSpacing"] = spoken_list(sorted({f"{1e3 * l:g}" for l in tank.l0}))
+    stiffness = table[(table.panel == "stiffness") & (table.scheme == "added_mass")]
+    softest = stiffness.loc[stiffness.x.astype(float).idxmin()] if len(stiffness) else None
+    macros["StabilitySoftestDrop"] = (NOT_AVAILABLE if softest is None
+                                      else fixed(softest.tip_drop_mm, ".3g"))
     drift = table[table.panel == "drift"]
+    step = (drift.wall_s / drift.steps).mean() if len(drift) else math.nan
+    macros["StabilityDriftStepMs"] = fixed(1e3 * step, ".2g")
+    macros["StabilityDriftMinuteCost"] = (fixed(60.0 / drift.fluid_dt.iloc[0] * step / 60.0,
+                                                ".2g") if len(drift) else NOT_AVAILABLE)
     macros["StabilityDriftEnd"] = (spoken_list(sorted({f"{float(x):g}" for x in drift.x}))
                                    if len(drift) else NOT_AVAILABLE)
     macros["StabilityDriftGain"] = (spoken_list([fixed(g, ".2g") for g in drift.energy_gain_mJ])

@@ -104,6 +104,7 @@ def main(snakemake):
             "energy_gain_mJ": 1e3 * float(gain[-1]) if still and gain.size else float("nan"),
             "reference": ref or "", "error": error,
             "wall_s": info["wall_time_s"].get("coupled", float("nan")),
+            "steps": info["steps"],
             "message": message,
         })
         log.info("%s/%s: %s %s", c["panel"], c["cell"], info["status"], message)
