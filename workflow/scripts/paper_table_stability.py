@@ -78,7 +78,7 @@ def main(snakemake):
         table[column] = pd.to_numeric(table[column], errors="coerce")
     header = (r"panel & $x$ & $y$ & outcome & tip max (mm) & tip drop (mm)"
               r" & $\hat m_a/m_s$ & error & wall (s) \\")
-    columns = ("@{}" + ragged(r"0.08\textwidth") + "rr" + ragged(r"0.15\textwidth")
+    columns = ("@{}lrr" + ragged(r"0.15\textwidth")
                + "rrrrr@{}")
     lines = ["% Written by the workflow (workflow/scripts/paper_table_stability.py): do not edit.",
              r"\begingroup\footnotesize\setlength{\tabcolsep}{3pt}",
