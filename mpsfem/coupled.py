@@ -102,10 +102,10 @@ from . import vtk
 from .coupling import (PressureAverage, baffle_kinematics, baffle_particles, nodal_forces,
                        particle_nodal_forces)
 from .fluid.part import FluidRunner
-from .motion import NoMotion
 from .fluid.settings import RE_LAPLACIAN
 from .geometry import n_dummy_layers
 from .guards import CouplingEnergy, RunStopped
+from .motion import NoMotion
 from .scene import Scene
 from .structure import banded, loads
 from .structure.beam import HALF_BANDWIDTH, local_transverse_mass, rotation

@@ -182,7 +182,8 @@ coupled:
         fluid_particles: {value: 532, atol: 0}
 
 # The stability map reduced for CI (the layout of workflow/config/paper.yaml): fewer
-# values per axis, the long run shortened to 2 s. Budget: about 2-3 min on 2 cores.
+# values per axis, the long run shortened to 2 s. Budget: 17 cells, 3.5 min on 2 cores
+# shared with other work (load average about 6; the time loops 6 min together).
 stability:
   output_every: 0.008
   cases:

@@ -205,9 +205,11 @@ coupled:
 # An axis key is a scene key (structure.E, fluid.ppe_tol, ...) or one of the cell's own
 # settings: case (a scene of `cases`), scheme, k, courant (fluid dt = courant l0 /
 # sqrt(2 g depth)), end. A panel's `reference` names the cell each cell's tip history is
-# compared with (x and/or y; the other coordinate is the cell's own). Budget, measured
-# on 2 cores with 1 numba thread per cell: about 10 min for the whole map (Case 1 at
-# l0 = 8 mm: 11 s per 1.5 s; the 10 s still-tank runs 80 s each).
+# compared with (x and/or y; the other coordinate is the cell's own). Budget: 65 cells,
+# one numba thread each, two at a time: the time loops take 49 min together, 29 min on
+# the 2-core machine they were measured on while others shared it (load average about
+# 6; a Case 1 cell of 1.5 s took 45-55 s there against 11 s on the idle machine, so
+# about 8-10 min idle). The long run is 5 s, not 60 s (below).
 stability:
   output_every: 0.008
   cases:
