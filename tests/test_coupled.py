@@ -96,8 +96,8 @@ def test_plain_weak_coupling_diverges_for_a_wall_lighter_than_its_added_mass(tmp
     own, above the bound 2 of mpsfem.coupled): the load alternates in sign and grows until
     the coupling-energy guard stops the run (mpsfem.guards.CouplingEnergy; measured:
     t = 0.13 s). The coupling residual grows with it: its largest value in the last 0.02 s
-    before the stop is more than three times that of the first 0.02 s (measured: 51
-    against 4.6 N/m)."""
+    before the stop is more than three times that of the first 0.02 s (measured: 49
+    against 10 N/m)."""
     from mpsfem.guards import RunStopped
 
     scene = load_scene(ONE_SIDED, ['coupling.scheme="plain"'])
