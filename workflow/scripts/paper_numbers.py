@@ -297,6 +297,16 @@ def main(snakemake):
             [f"{fixed(level['wall_s'], '.0f')}" for level in m["levels"]])
         macros[f"CoupledLevelSpacings{suffix}"] = spoken_list(
             [f"{1e3 * level['l0']:g}" for level in m["levels"]])
+        macros[f"CoupledLevelAmplitudes{suffix}"] = spoken_list(
+            [fixed(level[f"{m['tip_probe']}_amplitude_mm"], ".4g") for level in m["levels"]])
+        macros[f"CoupledAreaErrors{suffix}"] = spoken_list(
+            [rf"{percent(level['area_error'], '+.2g')}\,\%" for level in m["levels"]])
+        c = m.get("convergence")
+        macros[f"CoupledConvergence{suffix}"] = (
+            NOT_AVAILABLE if c is None else
+            (f"the differences shrink, an observed order of {fixed(c['order'], '.2g')} and a "
+             f"Richardson estimate of {fixed(c['extrapolated'], '.4g')}~mm" if c["converging"]
+             else "the differences do not shrink, so no order or limit can be given"))
         r = m["resonance"]
         macros[f"CoupledResonanceFrequency{suffix}"] = fixed(r["frequency_hz"], ".4f")
         macros[f"CoupledResonanceLzero{suffix}"] = f"{1e3 * r['l0']:g}"
