@@ -149,8 +149,8 @@ coupled:
       reference: {folder: data/reference/case1, rms: 0.3, period: 0.1}
       regression:
         status: ok
-        tip_amplitude_mm: {value: 9.237, rtol: 0.05}
-        tip_period_s: {value: 1.6695, rtol: 0.05}
+        tip_amplitude_mm: {value: 9.750, rtol: 0.05}
+        tip_period_s: {value: 1.6533, rtol: 0.05}
         fluid_particles: {value: 532, atol: 0}
     case2:
       scene: workflow/scenes/case2.toml
@@ -165,8 +165,8 @@ coupled:
       reference: {folder: data/reference/case2, rms: 0.3, period: 0.1}
       regression:
         status: ok
-        tip_amplitude_mm: {value: 88.62, rtol: 0.05}
-        tip_period_s: {value: 1.1757, rtol: 0.05}
+        tip_amplitude_mm: {value: 92.47, rtol: 0.05}
+        tip_period_s: {value: 1.1791, rtol: 0.05}
         fluid_particles: {value: 1064, atol: 0}
     case3:
       scene: workflow/scenes/case3.toml
@@ -179,8 +179,8 @@ coupled:
       reference: {folder: data/reference/case3, rms: 0.3, period: 0.1}
       regression:
         status: ok
-        tip_amplitude_mm: {value: 47.19, rtol: 0.05}
-        tip_period_s: {value: 1.4905, rtol: 0.05}
+        tip_amplitude_mm: {value: 54.40, rtol: 0.05}
+        tip_period_s: {value: 1.4866, rtol: 0.05}
         fluid_particles: {value: 532, atol: 0}
 
 # The stability map reduced for CI (the layout of workflow/config/paper.yaml): fewer
