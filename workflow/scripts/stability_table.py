@@ -34,6 +34,7 @@ GUARDS = [
     ("pressure solve failed", "PPE"),
     ("Courant number", "Courant"),
     ("went through the baffle", "crossing"),
+    ("inside the baffle", "crossing"),
     ("left the domain", "domain"),
     ("neighbour search failed", "neighbours"),
     ("implicit coupling did not converge", "coupling iterations"),
