@@ -29,7 +29,8 @@ from pathlib import Path
 
 import pandas as pd
 from _common import start
-from paper_tex import NOT_AVAILABLE, camel, fixed, macro_lines, ragged, sci, spoken_list, tex
+from paper_tex import (NOT_AVAILABLE, camel, fixed, longtable, macro_lines, ragged, sci,
+                       spoken_list, tex)
 
 
 def value(text) -> str:
@@ -80,26 +81,19 @@ def main(snakemake):
               r" & $\hat m_a/m_s$ & error & wall (s) \\")
     columns = ("@{}lrr" + ragged(r"0.15\textwidth")
                + "rrrrr@{}")
-    lines = ["% Written by the workflow (workflow/scripts/paper_table_stability.py): do not edit.",
-             r"\begingroup\footnotesize\setlength{\tabcolsep}{3pt}",
-             r"\begin{longtable}{" + columns + "}",
-             r"\caption{The stability map (Fig.~\ref{fig:stabilitymap}): per cell its two"
-             r" coordinates, its outcome (completed, or the guard that stopped it and when),"
-             r" the largest tip displacement and, for Case~1, the largest drop of the tip,"
-             r" the added-mass ratio of the added-mass scheme's"
-             r" estimate, the relative RMS error of the tip history against the panel's"
-             r" reference cell, and the wall time of the time loop. Written from"
-             r" \texttt{figures/stability\_table.csv}.}\label{tab:stability}\\",
-             r"\toprule", header, r"\midrule", r"\endfirsthead",
-             r"\toprule", header, r"\midrule", r"\endhead",
-             r"\bottomrule", r"\endlastfoot"]
-    for row in table.itertuples():
-        lines.append(" & ".join([
-            tex(row.panel), value(row.x), value(row.y), outcome(row),
-            fixed(row.tip_max_mm, ".3g"), fixed(row.tip_drop_mm, ".3g"),
-            fixed(row.added_mass_ratio, ".3g"),
-            fixed(row.error, ".2g"), fixed(row.wall_s, ".0f")]) + r" \\")
-    lines += [r"\end{longtable}", r"\endgroup"]
+    rows = [[tex(row.panel), value(row.x), value(row.y), outcome(row),
+             fixed(row.tip_max_mm, ".3g"), fixed(row.tip_drop_mm, ".3g"),
+             fixed(row.added_mass_ratio, ".3g"), fixed(row.error, ".2g"),
+             fixed(row.wall_s, ".0f")]
+            for row in table.itertuples()]
+    caption = (r"\caption{The stability map (Fig.~\ref{fig:stabilitymap}): per cell its two"
+               r" coordinates, its outcome (completed, or the guard that stopped it and when),"
+               r" the largest tip displacement and, for Case~1, the largest drop of the tip,"
+               r" the added-mass ratio of the added-mass scheme's"
+               r" estimate, the relative RMS error of the tip history against the panel's"
+               r" reference cell, and the wall time of the time loop. Written from"
+               r" \texttt{figures/stability\_table.csv}.}\label{tab:stability}")
+    lines = longtable("paper_table_stability.py", columns, caption, header, rows)
     Path(snakemake.output.table).write_text("\n".join(lines) + "\n")
 
     macros = {

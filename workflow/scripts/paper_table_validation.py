@@ -12,7 +12,7 @@ import json
 from pathlib import Path
 
 from _common import start
-from paper_tex import breakable, ragged, tex
+from paper_tex import breakable, longtable, ragged, tex
 RESULT = {True: r"pass", False: r"\textbf{FAIL}"}
 
 
@@ -53,19 +53,13 @@ def main(snakemake):
     escaped = [[breakable(cell) if k in (0, 1, 4) else tex(cell) if k == 3 else cell
                 for k, cell in enumerate(row)] for row in rows]
     header = r"case & metric & value & band & reference & result \\"
-    lines = ["% Written by the workflow (workflow/scripts/paper_table_validation.py): do not edit.",
-             r"\begingroup\footnotesize\setlength{\tabcolsep}{3pt}",
-             r"\begin{longtable}{@{}" + COLUMNS + "@{}}",
-             r"\caption{Validation: every metric of the workflow against its band (from the"
-             r" configuration), with its reference and result; rows without a band are reported"
-             r" only, and a reference the comparison needs but the repository does not hold is"
-             r" marked \emph{no reference}. Written from the metrics files of the runs.}"
-             r"\label{tab:validation}\\",
-             r"\toprule", header, r"\midrule", r"\endfirsthead",
-             r"\toprule", header, r"\midrule", r"\endhead",
-             r"\bottomrule", r"\endlastfoot"]
-    lines += [" & ".join(row) + r" \\" for row in escaped]
-    lines += [r"\end{longtable}", r"\endgroup"]
+    caption = (r"\caption{Validation: every metric of the workflow against its band (from the"
+               r" configuration), with its reference and result; rows without a band are reported"
+               r" only, and a reference the comparison needs but the repository does not hold is"
+               r" marked \emph{no reference}. Written from the metrics files of the runs.}"
+               r"\label{tab:validation}")
+    lines = longtable("paper_table_validation.py", "@{}" + COLUMNS + "@{}", caption, header,
+                      escaped)
     Path(snakemake.output[0]).write_text("\n".join(lines) + "\n")
     failed = sum(row[5] == RESULT[False] for row in rows)
     log.info("wrote %d rows (%d fail)", len(rows), failed)

@@ -90,3 +90,19 @@ def tabular(columns: str, header: list[str], rows: list[list[str]],
         lines.append(" & ".join(row) + r" \\")
     lines += [r"\bottomrule", r"\end{tabular}"]
     return lines
+
+
+def longtable(script: str, columns: str, caption: str, header: str,
+              rows: list[list[str]]) -> list[str]:
+    """A small-print booktabs longtable of a generated file, with its do-not-edit line:
+    ``caption`` (label included), the ``header`` line repeated on every page, the rows."""
+    lines = [f"% Written by the workflow (workflow/scripts/{script}): do not edit.",
+             r"\begingroup\footnotesize\setlength{\tabcolsep}{3pt}",
+             r"\begin{longtable}{" + columns + "}",
+             caption + r"\\",
+             r"\toprule", header, r"\midrule", r"\endfirsthead",
+             r"\toprule", header, r"\midrule", r"\endhead",
+             r"\bottomrule", r"\endlastfoot"]
+    lines += [" & ".join(row) + r" \\" for row in rows]
+    lines += [r"\end{longtable}", r"\endgroup"]
+    return lines
