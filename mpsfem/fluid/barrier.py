@@ -89,21 +89,35 @@ def _distance_to_segment(px, py, ax, ay, bx, by):
     return math.sqrt(ex * ex + ey * ey)
 
 
+@numba.njit(cache=True, inline="always")
+def _near(px, py, ax, ay, bx, by, lo_x, hi_x, lo_y, hi_y, radius):
+    """P lies in the segment's box grown by ``radius`` and within ``radius`` of AB."""
+    return (lo_x <= px <= hi_x and lo_y <= py <= hi_y
+            and _distance_to_segment(px, py, ax, ay, bx, by) < radius)
+
+
 @numba.njit(cache=True)
 def near_segments(x, y, bx, by, radius):
     """CSR (offsets, segments) of the barrier segments within ``radius`` of each particle.
 
-    The barrier is the polyline (bx[s], by[s]) -> (bx[s+1], by[s+1]).
+    The barrier is the polyline (bx[s], by[s]) -> (bx[s+1], by[s+1]). A particle outside
+    a segment's bounding box grown by ``radius`` is not near it: that test comes before
+    the distance.
     """
     n = x.size
     m = bx.size - 1
-    lo_x, hi_x = bx.min() - radius, bx.max() + radius
-    lo_y, hi_y = by.min() - radius, by.max() + radius
+    lo_x, hi_x = np.empty(m), np.empty(m)
+    lo_y, hi_y = np.empty(m), np.empty(m)
+    for s in range(m):
+        lo_x[s], hi_x[s] = min(bx[s], bx[s + 1]) - radius, max(bx[s], bx[s + 1]) + radius
+        lo_y[s], hi_y[s] = min(by[s], by[s + 1]) - radius, max(by[s], by[s + 1]) + radius
+    box_x0, box_x1, box_y0, box_y1 = lo_x.min(), hi_x.max(), lo_y.min(), hi_y.max()
     count = np.zeros(n + 1, np.int64)
     for i in range(n):
-        if lo_x <= x[i] <= hi_x and lo_y <= y[i] <= hi_y:
+        if box_x0 <= x[i] <= box_x1 and box_y0 <= y[i] <= box_y1:
             for s in range(m):
-                if _distance_to_segment(x[i], y[i], bx[s], by[s], bx[s + 1], by[s + 1]) < radius:
+                if _near(x[i], y[i], bx[s], by[s], bx[s + 1], by[s + 1], lo_x[s], hi_x[s],
+                         lo_y[s], hi_y[s], radius):
                     count[i + 1] += 1
     offsets = np.cumsum(count)
     segments = np.empty(offsets[-1], np.int64)
@@ -111,7 +125,8 @@ def near_segments(x, y, bx, by, radius):
     for i in range(n):
         if offsets[i + 1] > offsets[i]:
             for s in range(m):
-                if _distance_to_segment(x[i], y[i], bx[s], by[s], bx[s + 1], by[s + 1]) < radius:
+                if _near(x[i], y[i], bx[s], by[s], bx[s + 1], by[s + 1], lo_x[s], hi_x[s],
+                         lo_y[s], hi_y[s], radius):
                     segments[fill[i]] = s
                     fill[i] += 1
     return offsets, segments
@@ -150,34 +165,34 @@ def centre_line_sides(x, y, bx, by, seg_off, seg):
 
 @numba.njit(cache=True)
 def _pair_crosses(x, y, i, k, bx, by, seg_off, seg):
+    """The pair (i, k) crosses one of the segments near i. A segment whose bounding box
+    misses the pair's cannot cross it: that test (four comparisons) rejects most segments
+    before the orientation test of :func:`crosses`."""
+    xi, yi, xk, yk = x[i], y[i], x[k], y[k]
+    lo_x, hi_x = min(xi, xk), max(xi, xk)
+    lo_y, hi_y = min(yi, yk), max(yi, yk)
     for t in range(seg_off[i], seg_off[i + 1]):
         s = seg[t]
-        if crosses(x[i], y[i], x[k], y[k], bx[s], by[s], bx[s + 1], by[s + 1]):
+        ax, ay, ex, ey = bx[s], by[s], bx[s + 1], by[s + 1]
+        if (max(ax, ex) < lo_x or min(ax, ex) > hi_x or max(ay, ey) < lo_y
+                or min(ay, ey) > hi_y):
+            continue
+        if crosses(xi, yi, xk, yk, ax, ay, ex, ey):
             return True
     return False
 
 
-@numba.njit(cache=True, inline="always")
-def visible(x, y, i, k, kind, side, d, sided, bx, by, seg_off, seg):
-    """The pair rule of the module docstring: same side for a pair with a particle of one
-    side (``sided``), no crossing of the centre line for a fluid pair, kept otherwise.
-    A segment that crosses the centre line has a point on it, so both its ends lie
-    within its length of the line: a fluid pair with an end farther (``d``, the distance
-    to the line) is kept without testing."""
-    if sided[i] or sided[k]:
-        return side[i] != 0 and side[i] == side[k]
-    if kind[i] == FLUID and kind[k] == FLUID:
-        dx, dy = x[k] - x[i], y[k] - y[i]
-        r2 = dx * dx + dy * dy
-        if d[i] * d[i] > r2 or d[k] * d[k] > r2:
-            return True
-        return not _pair_crosses(x, y, i, k, bx, by, seg_off, seg)
-    return True
-
-
 @numba.njit(cache=True)
 def cut_pairs(x, y, kind, offsets, split, j, bx, by, seg_off, seg, side, d, sided):
-    """Remove the invisible pairs (:func:`visible`) from a partitioned CSR list, in place.
+    """Remove the invisible pairs from a partitioned CSR list, in place.
+
+    The pair rule of the module docstring: a pair with a particle of one side
+    (``sided``) is kept when both are on the same side, a fluid pair when it does not
+    cross the centre line, any other pair always. A segment that crosses the centre line
+    has a point on it, so both its ends lie within its length of the line: a fluid pair
+    with an end farther (``d``, the distance to the line) is kept without the crossing
+    test (:func:`_pair_crosses`, the only call in the loop: a helper taking the arrays
+    for every pair costs more than the rule itself).
 
     ``side`` is every particle's side (that of ``sided`` particles their own, that of the
     others from :func:`centre_line_sides`), ``d`` its distance to the centre line
@@ -201,7 +216,16 @@ def cut_pairs(x, y, kind, offsets, split, j, bx, by, seg_off, seg, side, d, side
             if q == s_old:
                 s_new = w
             k = j[q]
-            if visible(x, y, i, k, kind, side, d, sided, bx, by, seg_off, seg):
+            if sided[i] or sided[k]:
+                keep = side[i] != 0 and side[i] == side[k]
+            elif kind[i] == FLUID and kind[k] == FLUID:
+                dx, dy = x[k] - x[i], y[k] - y[i]
+                r2 = dx * dx + dy * dy
+                keep = (d[i] * d[i] > r2 or d[k] * d[k] > r2
+                        or not _pair_crosses(x, y, i, k, bx, by, seg_off, seg))
+            else:
+                keep = True
+            if keep:
                 j[w] = k  # w <= q: never overwrites a pair still to be read
                 w += 1
         split[i] = min(s_new, w)
