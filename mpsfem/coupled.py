@@ -109,7 +109,7 @@ from .motion import NoMotion
 from .scene import Scene
 from .structure import banded, loads
 from .structure.beam import HALF_BANDWIDTH, local_transverse_mass, rotation
-from .structure.part import build_structure, displacement_component
+from .structure.part import LoadWork, build_structure, check_structure, displacement_component
 
 STEPS = (
     "fluid: k MPS steps, the baffle particles moving with the beam's velocity",
@@ -216,6 +216,7 @@ class Baffle:
         self.carried = 0.0  # norm of the load the beam carried over that step
         self.load = None  # the fluid's load of the last structure step
         self.iterations = 0  # implicit scheme: fluid re-runs of the last structure step
+        self.force = None  # the external force of the last beam step (its right-hand side)
     def rigid_state(self, t: float):
         """Nodal displacements, velocities and accelerations of the beam moving rigidly
         with the tank at time t (rotation theta about the motion's centre)."""
@@ -237,7 +238,8 @@ class Baffle:
         integrator = self.part.integrator
         y, v, a = self.rigid_state(0.0)
         integrator.y[:], integrator.v[:], integrator.a[:] = y, v, a
-        integrator.initialise(self.weight + self.part.force(0.0))
+        self.force = self.weight + self.part.force(0.0)
+        integrator.initialise(self.force)
         self.v_window = integrator.v.copy()
         self.place(integrator.y, integrator.v)
 
@@ -321,6 +323,7 @@ class Baffle:
         integrator.set_added_mass(band)
         prescribed, _, _ = self.rigid_state(t_next)
         integrator.step(force, prescribed)
+        self.force = force
 
     def step(self, t_next: float) -> None:
         """Steps (3)-(4) of the staggered schemes (``plain``, ``added_mass``, ``low_pass``)."""
@@ -338,14 +341,15 @@ class Baffle:
         self.advance(t_next, fluid, band, acceleration)
 
     def save(self):
-        """The beam's state, for :meth:`restore`."""
+        """The beam's state and the force of its last step, for :meth:`restore`."""
         g = self.part.integrator
-        return g.y.copy(), g.v.copy(), g.a.copy(), g._steps
+        return g.y.copy(), g.v.copy(), g.a.copy(), g._steps, self.force.copy()
 
     def restore(self, state) -> None:
         g = self.part.integrator
-        y, v, a, steps = state
+        y, v, a, steps, force = state
         g.y[:], g.v[:], g.a[:], g._steps = y, v, a, steps
+        self.force = force.copy()
 
     def added_mass_ratio(self) -> float:
         """The added-mass estimate over the baffle's own mass (both per unit depth)."""
@@ -413,6 +417,7 @@ class CoupledRunner:
         self.energy = CouplingEnergy(self.fluid.solver, integrator, self.baffle.weight, fluid.rho,
                                      fluid.l0, fluid.gravity,
                                      active=still and not self.scene.structure.loads)
+        self.work = LoadWork(integrator, self.baffle.force, moving_supports=not still)
 
     def _move_baffle(self, y, v) -> None:
         """The baffle's particles to the beam state (y, v) (step 5)."""
@@ -451,6 +456,7 @@ class CoupledRunner:
             self.baffle.step(t)
             integrator = self.baffle.part.integrator
             self._move_baffle(integrator.y, integrator.v)
+        self.work.add(self.baffle.force)
         self.window = []
         self.split["structure"] += time.perf_counter() - clock
 
@@ -463,7 +469,7 @@ class CoupledRunner:
         baffle, solver = self.baffle, self.fluid.solver
         integrator = baffle.part.integrator
         fluid_state, beam_state = self.saved
-        y_n, v_n, a_n, _ = beam_state
+        y_n, v_n, a_n = beam_state[:3]
         dt = integrator.dt
         half = 0.5 * baffle.added
         load = baffle.fluid_load()
@@ -522,13 +528,11 @@ class CoupledRunner:
         return not np.all(np.isfinite(self.baffle.part.integrator.y))
 
     def check(self, step: int, t: float) -> None:
-        """The fluid checks itself every step; the beam for non-finite values here, then
-        the energy the coupling put in (:class:`mpsfem.guards.CouplingEnergy`)."""
-        y = self.baffle.part.integrator.y
-        bad = np.flatnonzero(~np.isfinite(y))
-        if bad.size:
-            raise RunStopped(f"step {step}, t = {t:.6g} s: non-finite baffle displacement at "
-                             f"dof {int(bad[0])} (node {int(bad[0]) // 3})")
+        """The fluid checks itself every step; the beam here: non-finite values and its
+        energy against the work done on it by the fluid, its weight and the clamp
+        (:func:`mpsfem.structure.part.check_structure`), then the energy the coupling put
+        into the whole system (:class:`mpsfem.guards.CouplingEnergy`)."""
+        check_structure(self.baffle.part.integrator, step, t, self.work.allowed)
         self.energy.check(step, t)
 
     def record(self, series, t: float) -> None:
@@ -537,6 +541,9 @@ class CoupledRunner:
         series.add(t, "interface_load", self.baffle.carried)
         series.add(t, "added_mass_ratio", self.baffle.added_mass_ratio())
         series.add(t, "energy_gain", self.energy.energy() - self.energy.initial)
+        integrator = self.baffle.part.integrator
+        series.add(t, "structure_energy_excess",
+                   integrator.kinetic_energy() + integrator.strain_energy() - self.work.allowed)
         if self.baffle.scheme == "implicit":
             series.add(t, "coupling_iterations", self.baffle.iterations)
         beam = self.baffle.beam

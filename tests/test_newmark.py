@@ -269,3 +269,35 @@ def test_added_mass_band_of_the_wrong_shape_is_refused():
     integrator = LinearNewmark(Beam((0.0, 0.0), (100.0, 0.0), 4, STEEL), 1e-4)
     with pytest.raises(ValueError, match="added mass band must have shape"):
         integrator.set_added_mass(np.zeros((3, 3)))
+
+
+@pytest.mark.parametrize("a2", [0.0, 1e-3])
+def test_work_of_a_moving_clamp_balances_the_energy(a2):
+    """A cantilever whose clamp is driven sideways, x_root = A (1 - cos w t), from rest, no
+    load: all the energy comes through the clamp's reaction
+    (NewmarkIntegrator.reaction, structure.part.LoadWork). The average-acceleration rule
+    makes T + U = W exact on a linear beam without damping (the trapezoid of the work is
+    its discrete energy identity); with damping T + U stays below W."""
+    from mpsfem.structure.part import LoadWork
+
+    beam = cantilever(8, UNIT, length=1.0)
+    solver = LinearNewmark(beam, 0.01, a2=a2)
+    amplitude, omega = 0.05, 3.0
+    root_x = 3 * beam.node_index("root")
+    solver.a[root_x] = amplitude * omega**2  # consistent start: at rest, accelerating
+    zero = np.zeros(beam.ndof)
+    solver.initialise(zero)
+    work = LoadWork(solver, zero, moving_supports=True)
+    excess = []
+    for n in range(1, 301):
+        target = solver.y.copy()
+        target[root_x] = amplitude * (1.0 - np.cos(omega * n * solver.dt))
+        solver.step(zero, target)
+        work.add(zero)
+        excess.append(solver.kinetic_energy() + solver.strain_energy() - work.allowed)
+    scale = work.allowed
+    assert scale > 0.0
+    if a2 == 0.0:
+        assert np.max(np.abs(excess)) < 1e-10 * scale
+    else:
+        assert np.max(excess) < 1e-12 * scale and excess[-1] < -1e-3 * scale

@@ -115,10 +115,9 @@ def test_energy_growth_guard():
         def strain_energy(self):
             return 0.0
 
-    part = structure_part.StructurePart(beam=None, integrator=Fake(), patterns=[], histories=[])
     with pytest.raises(RunStopped, match="energy growth"):
-        structure_part.check_structure(part, 7, 0.1, work=1.0)
-    structure_part.check_structure(part, 7, 0.1, work=2.0)
+        structure_part.check_structure(Fake(), 7, 0.1, work=1.0)
+    structure_part.check_structure(Fake(), 7, 0.1, work=2.0)
 
 
 def test_cli_reports_scene_errors_with_exit_code_2(tmp_path, capsys):

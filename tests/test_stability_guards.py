@@ -77,7 +77,7 @@ def test_non_finite_baffle_displacement_stops_the_run():
     runner.check(1, 5e-4)  # a finite state passes
     runner.baffle.part.integrator.y[3 * 4 + 1] = np.nan
     assert runner.unsafe()
-    with pytest.raises(RunStopped, match="non-finite baffle displacement at dof 13 .node 4"):
+    with pytest.raises(RunStopped, match="non-finite structure displacement at dof 13 .node 4"):
         runner.check(2, 1e-3)
 
 

@@ -304,6 +304,21 @@ class NewmarkIntegrator:
         r""":math:`T = \tfrac12 \dot y^T M \dot y`."""
         return 0.5 * banded.quadratic_form(self._mass, self.v)
 
+    def reaction(self, force) -> np.ndarray:
+        r"""The supports' reaction at the current state under the external ``force``: the
+        residual of Eq. (2) on the constrained dofs,
+
+        .. math:: R_c = \left[(M + M_a)\ddot y + C\dot y + f_{int}(y) - F\right]_c,
+
+        zero on the free dofs (where the step solved Eq. 2). With it,
+        :math:`F + R` is every force that does work on the beam, the clamp's driving of
+        a rolling tank's baffle included."""
+        out = self.internal_force(self.y) + self.damping_force(self.y, self.v) - force
+        banded.matvec_add(self._inertia, self.a, out)
+        reaction = np.zeros(self.beam.ndof)
+        reaction[self._constrained] = out[self._constrained]
+        return reaction
+
 
 class LinearNewmark(NewmarkIntegrator):
     r"""Linear Euler-Bernoulli beam advanced by Newmark, Eqs. (6)-(8) of the seed paper.

@@ -95,14 +95,52 @@ def displacement_component(beam, ux, uy, theta, component: str) -> float:
     return ux * axis[0] + uy * axis[1]
 
 
-def check_structure(part: StructurePart, step: int, t: float, work: float) -> None:
-    """NaN/inf and energy-growth guards of the structure."""
-    y = part.integrator.y
+class LoadWork:
+    r"""The work done on a beam by everything outside it,
+
+    .. math:: W = \sum_n \tfrac12 (P_n + P_{n+1})\cdot(y_{n+1} - y_n),
+              \qquad P = F + R,
+
+    the external nodal force :math:`F` of each step and, where the supports move
+    (``moving_supports``: a clamp following a rolling tank), their reaction :math:`R`
+    (:meth:`mpsfem.structure.newmark.NewmarkIntegrator.reaction`); a support at rest does
+    no work. For the average-acceleration rule on a linear beam the trapezoid makes the
+    discrete balance :math:`T + U = W - ` (damping) exact; the guard
+    (:func:`check_structure`) compares the beam's energy with it."""
+
+    def __init__(self, integrator, force, moving_supports: bool):
+        self.integrator, self.moving = integrator, moving_supports
+        self.total = 0.0
+        self.initial = integrator.kinetic_energy() + integrator.strain_energy()
+        self.load = self._load(force)
+        self.y = integrator.y.copy()
+
+    def _load(self, force) -> np.ndarray:
+        force = np.asarray(force, dtype=np.float64)
+        return force + self.integrator.reaction(force) if self.moving else force.copy()
+
+    def add(self, force) -> None:
+        """The step just taken, under ``force`` at its end."""
+        load, y = self._load(force), self.integrator.y
+        self.total += 0.5 * float(np.dot(self.load + load, y - self.y))
+        self.load, self.y = load, y.copy()
+
+    @property
+    def allowed(self) -> float:
+        """The most energy the beam can hold: its initial energy plus the work done on it."""
+        return self.initial + self.total
+
+
+def check_structure(integrator, step: int, t: float, work: float) -> None:
+    """NaN/inf and energy-growth guards of a beam's ``integrator`` (``work``: its initial
+    energy plus the work done on it, :attr:`LoadWork.allowed`): its kinetic and strain
+    energy may exceed that by GUARDS.energy_growth of it."""
+    y = integrator.y
     if not np.all(np.isfinite(y)):
         worst = int(np.flatnonzero(~np.isfinite(y))[0])
         raise RunStopped(f"step {step}, t = {t:.6g} s: non-finite structure displacement "
                          f"at dof {worst} (node {worst // 3})")
-    energy = part.integrator.kinetic_energy() + part.integrator.strain_energy()
+    energy = integrator.kinetic_energy() + integrator.strain_energy()
     limit = (1 + GUARDS.energy_growth) * max(work, 0.0) + GUARDS.energy_floor * max(1.0, abs(work))
     if energy > limit:
         raise RunStopped(f"step {step}, t = {t:.6g} s: structure energy {energy:.6g} exceeds "
@@ -112,7 +150,7 @@ def check_structure(part: StructurePart, step: int, t: float, work: float) -> No
 class StructureRunner:
     """A structure-only run: loads from the scene, one Newmark step per time step.
 
-    The work of the external loads, W = sum (F_n + F_{n+1})/2 . (y_{n+1} - y_n), is kept
+    The work of the external loads (:class:`LoadWork`; the supports are at rest) is kept
     for the energy guard and the ``beam_energy`` probe.
     """
 
@@ -122,7 +160,7 @@ class StructureRunner:
         self.spec, self.probes = spec, probes
         self.dt = spec.dt
         self.part: StructurePart | None = None
-        self.work = 0.0
+        self.work: LoadWork | None = None
         self.newton = 0
 
     def warm_up(self) -> float:
@@ -136,24 +174,23 @@ class StructureRunner:
 
     def start(self) -> None:
         self.part = build_structure(self.spec)
-        self.force = self.part.force(0.0)
-        self.part.integrator.initialise(self.force)
+        force = self.part.force(0.0)
+        self.part.integrator.initialise(force)
+        self.work = LoadWork(self.part.integrator, force, moving_supports=False)
 
     def advance(self, step: int, t: float) -> None:
         integrator = self.part.integrator
-        y_old = integrator.y.copy()
-        force_next = self.part.force(t)
-        integrator.step(force_next)
-        self.work += 0.5 * float(np.dot(self.force + force_next, integrator.y - y_old))
-        self.force = force_next
+        force = self.part.force(t)
+        integrator.step(force)
+        self.work.add(force)
         self.newton += getattr(integrator, "last_iterations", 0)
 
     def unsafe(self) -> bool:
         """Cheap test every step: a non-finite displacement makes the work non-finite."""
-        return not math.isfinite(self.work)
+        return not math.isfinite(self.work.total)
 
     def check(self, step: int, t: float) -> None:
-        check_structure(self.part, step, t, self.work)
+        check_structure(self.part.integrator, step, t, self.work.allowed)
 
     def record(self, series, t: float) -> None:
         beam, integrator = self.part.beam, self.part.integrator
@@ -165,7 +202,7 @@ class StructureRunner:
             elif probe.kind == "beam_energy":
                 series.add(t, f"{probe.name}_kinetic", integrator.kinetic_energy())
                 series.add(t, f"{probe.name}_strain", integrator.strain_energy())
-                series.add(t, f"{probe.name}_work", self.work)
+                series.add(t, f"{probe.name}_work", self.work.total)
 
     def info(self, steps: int) -> dict:
         out = {"structure_dof": self.part.beam.ndof, "structure_elements": self.spec.elements,
