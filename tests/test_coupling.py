@@ -122,23 +122,23 @@ def test_paper_baffle_faces_stand_at_t_over_2_at_every_level(l0):
 CASE1 = Path(__file__).resolve().parent.parent / "workflow" / "scenes" / "case1.toml"
 
 
-@pytest.mark.parametrize("l0", [0.008, 0.004, 0.002])
+@pytest.mark.parametrize("l0", [0.0082, 0.0041, 0.00205])
 def test_case1_fluid_fills_the_tank_up_to_the_faces_at_every_level(l0):
-    """Case 1 (56 mm of oil, a whole number of cells at each level) with its baffle laid
-    into the fluid: no fluid particle's centre lies in the baffle's 4 mm section or
-    within l0/4 of a face (geometry.FACE_CLEARANCE), and the fluid the baffle displaces
-    is its t h to within half a cell column at each face, l0 h in all, at these levels
-    (the rule's bound is 3/4 of a column a face). Measured: 0.5 l0 h (8 mm: the columns
-    beside the baffle kept, l0/4 from the faces), 1.0 l0 h (4 mm: the columns on the
-    faces dropped), 0 (2 mm)."""
+    """Case 1 at the workflow's levels (57.4 mm of oil, 7, 14 and 28 rows; the same 606.8 mm
+    wide block at each) with its baffle laid into the fluid: no fluid particle's centre
+    lies in the baffle's 4 mm section or within l0/4 of a face (geometry.FACE_CLEARANCE),
+    and the fluid the baffle displaces is its t h to within the rule's bound, 3/4 of a
+    cell column at each face (1.5 l0 h in all). Measured: 0.49 l0 h (8.2 mm: the columns
+    beside the baffle kept, 2.1 mm from the faces), 1.02 l0 h (4.1 mm: the columns
+    0.05 mm outside the faces dropped), 0.05 l0 h (2.05 mm)."""
     from mpsfem.fluid.barrier import inside_band
     from mpsfem.fluid.particles import StructureParticles, particles_from_scene
     from mpsfem.scene import load_scene
     from mpsfem.structure.part import build_structure
 
-    depth = 0.056
+    depth = 0.0574
     scene = load_scene(CASE1, [f"fluid.l0={l0}",
-                               f"fluid.blocks=[{{min=[0.0005,0.0],max=[0.6085,{depth}]}}]"])
+                               f"fluid.blocks=[{{min=[0.0011,0.0],max=[0.6079,{depth}]}}]"])
     beam = build_structure(scene.structure).beam
     bp = baffle_particles(beam, scene.structure.thickness, l0)
     line = (np.ascontiguousarray(beam.nodes[:, 0]), np.ascontiguousarray(beam.nodes[:, 1]))
@@ -151,7 +151,7 @@ def test_case1_fluid_fills_the_tank_up_to_the_faces_at_every_level(l0):
     assert not inside_band(with_baffle.x[fluid], with_baffle.y[fluid], *line,
                            0.5 * bp.thickness + 0.25 * l0 - 1e-12).any()
     displaced = (without.n_fluid - with_baffle.n_fluid) * l0**2
-    assert abs(displaced - bp.thickness * depth) <= l0 * depth + 1e-12
+    assert abs(displaced - bp.thickness * depth) <= 1.5 * l0 * depth + 1e-12
     # each side sees its own copy of the floor under the baffle, and the faces' particles
     sided = (with_baffle.side != 0) & ~with_baffle.driven
     assert sided.any() and np.count_nonzero(with_baffle.side[sided] == 1) == \

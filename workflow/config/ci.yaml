@@ -119,7 +119,7 @@ fluid:
       end: 2.0
       count_probe: count
 
-# The coupled cases at reduced resolution: l0 = 8 mm only (fluid dt 8e-4 s, structure dt
+# The coupled cases at reduced resolution: l0 = 8.2 mm only (h / 7, paper.yaml) (fluid dt 8e-4 s, structure dt
 # = k fluid dt = 8e-3 s; the scene's number of elements, coupling scheme and collision
 # distance), the full 5 s. No self-convergence at one level; the exact-resonance run at
 # the same level. All six runs: about 5 min here with --cores 2 (numba 2 threads; the
@@ -143,9 +143,9 @@ coupled:
       depth: 0.0574
       probes: [tip_x]
       figures: {displacement: fig9_case1_tip, snapshots: fig8_case1_snapshots}
-      levels: {l0: [0.008], dt: [8.0e-4]}
+      levels: {l0: [0.0082], dt: [8.0e-4]}
       end: 5.0
-      resonance_l0: 0.008
+      resonance_l0: 0.0082
       reference: {folder: data/reference/case1, rms: 0.3, period: 0.1}
       regression:
         status: ok
@@ -159,9 +159,9 @@ coupled:
       figures: {displacement: fig10_case2_tip, snapshots: fig11_case2_snapshots}
       # at 8e-4 s (the scaled step) a spray particle at the left wall passes the scene's
       # Courant limit (0.2) at t = 4.4 s; the guard is kept and the step halved
-      levels: {l0: [0.008], dt: [4.0e-4]}
+      levels: {l0: [0.0082], dt: [4.0e-4]}
       end: 5.0
-      resonance_l0: 0.008
+      resonance_l0: 0.0082
       reference: {folder: data/reference/case2, rms: 0.3, period: 0.1}
       regression:
         status: ok
@@ -173,9 +173,9 @@ coupled:
       depth: 0.0574
       probes: [tip_x, middle_x]
       figures: {displacement: fig12_case3_displacement, snapshots: fig13_case3_snapshots}
-      levels: {l0: [0.008], dt: [8.0e-4]}
+      levels: {l0: [0.0082], dt: [8.0e-4]}
       end: 5.0
-      resonance_l0: 0.008
+      resonance_l0: 0.0082
       reference: {folder: data/reference/case3, rms: 0.3, period: 0.1}
       regression:
         status: ok
@@ -193,7 +193,7 @@ stability:
     case1:
       scene: workflow/scenes/case1.toml
       depth: 0.0574
-      l0: 0.008
+      l0: 0.0082
       probe: tip_x
       set: {probes: "[{name = \"tip_x\", kind = \"beam_displacement\", node = \"tip\", component = \"x\"}, {name = \"tip_y\", kind = \"beam_displacement\", node = \"tip\", component = \"y\"}]"}
     slam:

@@ -147,15 +147,18 @@ fluid:
       count_probe: count
 
 # The coupled MPS-FEM cases (Figs. 8-13 of the seed paper). Each case runs at three
-# levels l0 = 8, 4, 2 mm (2 mm: the seed paper's resolution, Table 1), the fluid dt scaled
-# with l0 (2e-4 s at 2 mm, Courant sqrt(2 g h) dt / l0 = 0.11 at every level) and the
-# structure dt = k fluid dt with the paper's k = 10 (2e-3 s at 2 mm); the number of beam
-# elements is the scene's at every level (Case 3 at 2 mm: dt 1e-4 s, below). The fluid block is re-made on each level's
-# lattice (depth: the nearest whole number of l0: 56, 56, 58 mm for 57.4 mm; 112, 116, 114
-# mm for 114.8 mm). The figures show the finest level; the self-convergence error is
-# against it. Wall times measured (time loop, 2 numba threads, other runs beside some):
-# Case 1 35 / 353 / 1,490 s, Case 2 55 / 387 / 3,813 s, Case 3 31 / 198 / 3,498 s (2 mm at
-# dt 1e-4 s). The exact-resonance runs (4 mm) 190-390 s each.
+# levels l0 = h/7, h/14, h/28 = 8.2, 4.1, 2.05 mm with h = 57.4 mm the depth of Cases 1
+# and 3 (Case 2's 114.8 mm is 2 h): every case's depth, and the baffle tips of Cases 1
+# and 3 at the still surface, are whole numbers of rows at every level. The finest level
+# is the seed paper's 2 mm (Table 1) rounded up by 2.5 %. The fluid dt is scaled with l0
+# (2e-4 s at 2.05 mm, Courant sqrt(2 g h) dt / l0 = 0.10 at every level) and the structure
+# dt = k fluid dt with the paper's k = 10; the number of beam elements is the scene's at
+# every level (Case 3 at 2.05 mm: dt 1e-4 s, below). The fluid is the same 606.8 mm wide
+# block (74 columns of the coarsest level, centred) at every level, re-made on each
+# level's lattice. The figures show the finest level; the self-convergence error is
+# against it. Wall times measured with l0 = 8, 4, 2 mm (time loop, 2 numba threads,
+# other runs beside some): Case 1 35 / 353 / 1,490 s, Case 2 55 / 387 / 3,813 s, Case 3
+# 31 / 198 / 3,498 s (2 mm at dt 1e-4 s). The exact-resonance runs (4 mm) 190-390 s each.
 coupled:
   tank: [0.609, 0.3445]
   k: 10
@@ -173,32 +176,32 @@ coupled:
       depth: 0.0574               # the case's depth (Table 1): lattice and resonance use it
       probes: [tip_x]             # horizontal displacement in the tank frame, tip first
       figures: {displacement: fig9_case1_tip, snapshots: fig8_case1_snapshots}
-      levels: {l0: [0.008, 0.004, 0.002], dt: [8.0e-4, 4.0e-4, 2.0e-4]}
+      levels: {l0: [0.0082, 0.0041, 0.00205], dt: [8.0e-4, 4.0e-4, 2.0e-4]}
       end: 5.0
-      resonance_l0: 0.004         # the level of the exact-resonance sensitivity run
+      resonance_l0: 0.0041        # the level of the exact-resonance sensitivity run
       reference: {folder: data/reference/case1, rms: 0.3, period: 0.1}
     case2:
       scene: workflow/scenes/case2.toml
       depth: 0.1148
       probes: [tip_x]
       figures: {displacement: fig10_case2_tip, snapshots: fig11_case2_snapshots}
-      # 8 mm at dt = 4e-4 s (structure 4e-3 s), not the scaled 8e-4: at 8e-4 a spray particle
+      # 8.2 mm at dt = 4e-4 s (structure 4e-3 s), not the scaled 8e-4: at 8e-4 a spray particle
       # at the left wall passes the scene's Courant limit (0.2) at t = 4.4 s
-      levels: {l0: [0.008, 0.004, 0.002], dt: [4.0e-4, 4.0e-4, 2.0e-4]}
+      levels: {l0: [0.0082, 0.0041, 0.00205], dt: [4.0e-4, 4.0e-4, 2.0e-4]}
       end: 5.0
-      resonance_l0: 0.004
+      resonance_l0: 0.0041
       reference: {folder: data/reference/case2, rms: 0.3, period: 0.1}
     case3:
       scene: workflow/scenes/case3.toml
       depth: 0.0574
       probes: [tip_x, middle_x]
       figures: {displacement: fig12_case3_displacement, snapshots: fig13_case3_snapshots}
-      # 2 mm at dt = 1e-4 s (structure 1e-3 s with k = 10), not the paper's 2e-4: at 2e-4
+      # 2.05 mm at dt = 1e-4 s (structure 1e-3 s with k = 10), not the paper's 2e-4: at 2e-4
       # its Courant guard (0.3) stops the run at t = 2.87 s, one particle at 3.1 m/s in
       # the run-up at the right wall; the guard is kept and the step halved.
-      levels: {l0: [0.008, 0.004, 0.002], dt: [8.0e-4, 4.0e-4, 1.0e-4]}
+      levels: {l0: [0.0082, 0.0041, 0.00205], dt: [8.0e-4, 4.0e-4, 1.0e-4]}
       end: 5.0
-      resonance_l0: 0.004
+      resonance_l0: 0.0041
       reference: {folder: data/reference/case3, rms: 0.3, period: 0.1}
 
 # The stability map (workflow/rules/stability.smk): cells derived from the case and test
@@ -219,11 +222,11 @@ stability:
     case1:
       scene: workflow/scenes/case1.toml
       depth: 0.0574
-      l0: 0.008
+      l0: 0.0082
       probe: tip_x
       set: {probes: "[{name = \"tip_x\", kind = \"beam_displacement\", node = \"tip\", component = \"x\"}, {name = \"tip_y\", kind = \"beam_displacement\", node = \"tip\", component = \"y\"}]"}
-    case2: {scene: workflow/scenes/case2.toml, depth: 0.1148, l0: 0.008, probe: tip_x}
-    case3: {scene: workflow/scenes/case3.toml, depth: 0.0574, l0: 0.008, probe: tip_x}
+    case2: {scene: workflow/scenes/case2.toml, depth: 0.1148, l0: 0.0082, probe: tip_x}
+    case3: {scene: workflow/scenes/case3.toml, depth: 0.0574, l0: 0.0082, probe: tip_x}
     # the one-sided wall of the tests (l0 = 5 mm) with its water as a column 4 cm wide:
     # the column collapses and slams into the wall; half the scene's fluid dt (with it the
     # front, at 2.1 m/s, stopped on the Courant guard at t = 0.1 s)

@@ -198,11 +198,12 @@ def hydrostatic_snapshot():
 HYDROSTATIC_SNAPSHOT = snapshot_name(FLUID["hydrostatic"]["end"])
 
 
-def tank_blocks(tank, depth, l0, step_height):
+def tank_blocks(tank, depth, l0, step_height, width=None):
     """Fluid blocks filling a tank of length tank[0] to the depth nearest to ``depth`` in
     whole spacings l0, as a TOML array of inline tables.
 
-    The columns (as many whole l0 as fit) are centred in the tank. With step_height > 0 the
+    The columns (as many whole l0 as fit in ``width``, the tank's length if not given) are
+    centred in the tank. With step_height > 0 the
     left third is higher and the right third lower by the whole number of spacings nearest
     to ``step_height`` (at least one; the middle third at the mean depth): the initial tilt
     of a free-decay run, whose cosine series has no mode 2 or 3 and whose first mode has
@@ -210,7 +211,7 @@ def tank_blocks(tank, depth, l0, step_height):
     block at rest.
     """
     length = tank[0]
-    columns = int(length / l0 + 1e-9)
+    columns = int((length if width is None else width) / l0 + 1e-9)
     rows = round(depth / l0)
     x0 = 0.5 * (length - columns * l0)
     if step_height == 0:
@@ -318,6 +319,14 @@ def coupled_levels(case):
     return list(zip(levels["l0"], levels["dt"]))
 
 
+def coupled_fluid_width(case):
+    """The width of a case's fluid at every level: the whole spacings of the coarsest
+    level that fit in the tank (at the levels h/7, h/14, h/28 of the configs, 74, 148 and
+    296 columns; a level whose own whole spacings would fill more keeps this width)."""
+    coarsest = coupled_levels(case)[0][0]
+    return int(COUPLED["tank"][0] / coarsest + 1e-9) * coarsest
+
+
 def coupled_resonance_level(case):
     """(l0, fluid dt) of the level that also runs at the exact linear resonance."""
     l0 = COUPLED_CASES[case]["resonance_l0"]
@@ -384,7 +393,7 @@ def coupled_override_items(case, variant, l0, dt):
         f"time.end={s['end']}",
         f"output.every={COUPLED['output_every']}",
         "output.snapshots=[" + ", ".join(f"{t:.12g}" for t in times) + "]",
-        f"fluid.blocks={tank_blocks(COUPLED['tank'], s['depth'], l0, 0)}",
+        f"fluid.blocks={tank_blocks(COUPLED['tank'], s['depth'], l0, 0, coupled_fluid_width(case))}",
     ]
     items += [f"{key}={value}" for key, value in s.get("set", {}).items()]
     return items
