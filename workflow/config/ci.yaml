@@ -157,9 +157,7 @@ coupled:
       depth: 0.1148
       probes: [tip_x]
       figures: {displacement: fig10_case2_tip, snapshots: fig11_case2_snapshots}
-      # at 8e-4 s (the scaled step) a spray particle at the left wall passes the scene's
-      # Courant limit (0.2) at t = 4.4 s; the guard is kept and the step halved
-      levels: {l0: [0.0082], dt: [4.0e-4]}
+      levels: {l0: [0.0082], dt: [8.0e-4]}
       end: 5.0
       resonance_l0: 0.0082
       reference: {folder: data/reference/case2, rms: 0.3, period: 0.1}

@@ -185,9 +185,7 @@ coupled:
       depth: 0.1148
       probes: [tip_x]
       figures: {displacement: fig10_case2_tip, snapshots: fig11_case2_snapshots}
-      # 8.2 mm at dt = 4e-4 s (structure 4e-3 s), not the scaled 8e-4: at 8e-4 a spray particle
-      # at the left wall passes the scene's Courant limit (0.2) at t = 4.4 s
-      levels: {l0: [0.0082, 0.0041, 0.00205], dt: [4.0e-4, 4.0e-4, 2.0e-4]}
+      levels: {l0: [0.0082, 0.0041, 0.00205], dt: [8.0e-4, 4.0e-4, 2.0e-4]}
       end: 5.0
       resonance_l0: 0.0041
       reference: {folder: data/reference/case2, rms: 0.3, period: 0.1}
