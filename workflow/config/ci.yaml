@@ -99,10 +99,11 @@ fluid:
     # the decay of `decay` run once per model, with and without the gradient correction
     # (fluid.gradient_correction), at one coarse level, all else as its scene (collision
     # distance 0.9 l0 for all). Reported in the manuscript, not checked: the seed paper's
-    # uncorrected (p_i + p_j) is the model the scenes do not use. 4 x ~1.5 min.
+    # uncorrected (p_i + p_j) is the model the scenes do not use. At l0 = 7 mm (16 l0 =
+    # 112 mm deep), coarser than `decay` (Courant 0.15 for sqrt(2 g h)): 4 x ~40 s.
     decay: case2
-    l0: 0.00525
-    dt: 6.0e-4
+    l0: 0.007
+    dt: 7.0e-4
     end: 3.0
     models: [minimum, sum]
   roll:
