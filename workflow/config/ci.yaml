@@ -120,9 +120,9 @@ fluid:
       end: 2.0
       count_probe: count
 
-# The coupled cases at reduced resolution: l0 = 8.2 mm only (h / 7, paper.yaml) (fluid dt 8e-4 s, structure dt
-# = k fluid dt = 8e-3 s; the scene's number of elements, coupling scheme and collision
-# distance), the full 5 s. No self-convergence at one level; the exact-resonance run at
+# The coupled cases at reduced resolution: l0 = 8.2 mm only (h / 7, the coarsest level of
+# paper.yaml; fluid dt 8e-4 s, structure dt = k fluid dt = 8e-3 s; the scene's number of
+# elements, coupling scheme and collision distance), the full 5 s. No self-convergence at one level; the exact-resonance run at
 # the same level. All six runs: about 5 min here with --cores 2 (numba 2 threads; the
 # machine shared), compile or cache load 0.15 s each.
 # Regression values (per case, `regression`): measured by this workflow on a 2-core machine,
@@ -150,9 +150,9 @@ coupled:
       reference: {folder: data/reference/case1, rms: 0.3, period: 0.1}
       regression:
         status: ok
-        tip_amplitude_mm: {value: 9.750, rtol: 0.05}
-        tip_period_s: {value: 1.6533, rtol: 0.05}
-        fluid_particles: {value: 532, atol: 0}
+        tip_amplitude_mm: {value: 9.829, rtol: 0.05}
+        tip_period_s: {value: 1.6375, rtol: 0.05}
+        fluid_particles: {value: 518, atol: 0}
     case2:
       scene: workflow/scenes/case2.toml
       depth: 0.1148
@@ -164,9 +164,9 @@ coupled:
       reference: {folder: data/reference/case2, rms: 0.3, period: 0.1}
       regression:
         status: ok
-        tip_amplitude_mm: {value: 92.47, rtol: 0.05}
-        tip_period_s: {value: 1.1791, rtol: 0.05}
-        fluid_particles: {value: 1064, atol: 0}
+        tip_amplitude_mm: {value: 88.26, rtol: 0.05}
+        tip_period_s: {value: 1.1704, rtol: 0.05}
+        fluid_particles: {value: 1036, atol: 0}
     case3:
       scene: workflow/scenes/case3.toml
       depth: 0.0574
@@ -178,9 +178,9 @@ coupled:
       reference: {folder: data/reference/case3, rms: 0.3, period: 0.1}
       regression:
         status: ok
-        tip_amplitude_mm: {value: 54.40, rtol: 0.05}
-        tip_period_s: {value: 1.4866, rtol: 0.05}
-        fluid_particles: {value: 532, atol: 0}
+        tip_amplitude_mm: {value: 46.99, rtol: 0.05}
+        tip_period_s: {value: 1.4638, rtol: 0.05}
+        fluid_particles: {value: 518, atol: 0}
 
 # The stability map reduced for CI (the layout of workflow/config/paper.yaml): fewer
 # values per axis, the long run shortened to 2 s. Budget: 17 cells, 3.5 min on 2 cores
