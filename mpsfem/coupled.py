@@ -216,7 +216,6 @@ class Baffle:
         self.carried = 0.0  # norm of the load the beam carried over that step
         self.load = None  # the fluid's load of the last structure step
         self.iterations = 0  # implicit scheme: fluid re-runs of the last structure step
-        self.force = None  # the external force of the last beam step (its right-hand side)
     def rigid_state(self, t: float):
         """Nodal displacements, velocities and accelerations of the beam moving rigidly
         with the tank at time t (rotation theta about the motion's centre)."""
@@ -238,8 +237,7 @@ class Baffle:
         integrator = self.part.integrator
         y, v, a = self.rigid_state(0.0)
         integrator.y[:], integrator.v[:], integrator.a[:] = y, v, a
-        self.force = self.weight + self.part.force(0.0)
-        integrator.initialise(self.force)
+        integrator.initialise(self.weight + self.part.force(0.0))
         self.v_window = integrator.v.copy()
         self.place(integrator.y, integrator.v)
 
@@ -323,7 +321,6 @@ class Baffle:
         integrator.set_added_mass(band)
         prescribed, _, _ = self.rigid_state(t_next)
         integrator.step(force, prescribed)
-        self.force = force
 
     def step(self, t_next: float) -> None:
         """Steps (3)-(4) of the staggered schemes (``plain``, ``added_mass``, ``low_pass``)."""
@@ -341,15 +338,14 @@ class Baffle:
         self.advance(t_next, fluid, band, acceleration)
 
     def save(self):
-        """The beam's state and the force of its last step, for :meth:`restore`."""
+        """The beam's state, for :meth:`restore`."""
         g = self.part.integrator
-        return g.y.copy(), g.v.copy(), g.a.copy(), g._steps, self.force.copy()
+        return g.y.copy(), g.v.copy(), g.a.copy(), g._steps
 
     def restore(self, state) -> None:
         g = self.part.integrator
-        y, v, a, steps, force = state
+        y, v, a, steps = state
         g.y[:], g.v[:], g.a[:], g._steps = y, v, a, steps
-        self.force = force.copy()
 
     def added_mass_ratio(self) -> float:
         """The added-mass estimate over the baffle's own mass (both per unit depth)."""
@@ -417,7 +413,7 @@ class CoupledRunner:
         self.energy = CouplingEnergy(self.fluid.solver, integrator, self.baffle.weight, fluid.rho,
                                      fluid.l0, fluid.gravity,
                                      active=still and not self.scene.structure.loads)
-        self.work = LoadWork(integrator, self.baffle.force, moving_supports=not still)
+        self.work = LoadWork(integrator, from_state=True)
 
     def _move_baffle(self, y, v) -> None:
         """The baffle's particles to the beam state (y, v) (step 5)."""
@@ -456,7 +452,7 @@ class CoupledRunner:
             self.baffle.step(t)
             integrator = self.baffle.part.integrator
             self._move_baffle(integrator.y, integrator.v)
-        self.work.add(self.baffle.force)
+        self.work.add()
         self.window = []
         self.split["structure"] += time.perf_counter() - clock
 
@@ -532,7 +528,8 @@ class CoupledRunner:
         energy against the work done on it by the fluid, its weight and the clamp
         (:func:`mpsfem.structure.part.check_structure`), then the energy the coupling put
         into the whole system (:class:`mpsfem.guards.CouplingEnergy`)."""
-        check_structure(self.baffle.part.integrator, step, t, self.work.allowed)
+        check_structure(self.baffle.part.integrator, step, t, self.work.allowed,
+                        self.work.energy(), self.work.peak)
         self.energy.check(step, t)
 
     def record(self, series, t: float) -> None:
@@ -541,9 +538,7 @@ class CoupledRunner:
         series.add(t, "interface_load", self.baffle.carried)
         series.add(t, "added_mass_ratio", self.baffle.added_mass_ratio())
         series.add(t, "energy_gain", self.energy.energy() - self.energy.initial)
-        integrator = self.baffle.part.integrator
-        series.add(t, "structure_energy_excess",
-                   integrator.kinetic_energy() + integrator.strain_energy() - self.work.allowed)
+        series.add(t, "structure_energy_excess", self.work.energy() - self.work.allowed)
         if self.baffle.scheme == "implicit":
             series.add(t, "coupling_iterations", self.baffle.iterations)
         beam = self.baffle.beam

@@ -271,13 +271,15 @@ def test_added_mass_band_of_the_wrong_shape_is_refused():
         integrator.set_added_mass(np.zeros((3, 3)))
 
 
-@pytest.mark.parametrize("a2", [0.0, 1e-3])
-def test_work_of_a_moving_clamp_balances_the_energy(a2):
+@pytest.mark.parametrize("a2, added", [(0.0, False), (0.0, True), (1e-3, False)])
+def test_work_of_a_moving_clamp_balances_the_energy(a2, added):
     """A cantilever whose clamp is driven sideways, x_root = A (1 - cos w t), from rest, no
-    load: all the energy comes through the clamp's reaction
-    (NewmarkIntegrator.reaction, structure.part.LoadWork). The average-acceleration rule
-    makes T + U = W exact on a linear beam without damping (the trapezoid of the work is
-    its discrete energy identity); with damping T + U stays below W."""
+    load: all the energy comes through the clamp's reaction, read from the state
+    (NewmarkIntegrator.balance_force, structure.part.LoadWork). The average-acceleration
+    rule makes E = W exact on a linear beam without damping (the trapezoid of the work is
+    its discrete energy identity), also when an added mass on the inertia changes from step
+    to step (``added``: a consistent mass of 0 to 3 times the beam's, switched each step,
+    its jumps counted at the state they meet); with damping E stays below W."""
     from mpsfem.structure.part import LoadWork
 
     beam = cantilever(8, UNIT, length=1.0)
@@ -287,14 +289,17 @@ def test_work_of_a_moving_clamp_balances_the_energy(a2):
     solver.a[root_x] = amplitude * omega**2  # consistent start: at rest, accelerating
     zero = np.zeros(beam.ndof)
     solver.initialise(zero)
-    work = LoadWork(solver, zero, moving_supports=True)
+    work = LoadWork(solver, from_state=True)
+    mass_band = solver._mass.copy()
     excess = []
     for n in range(1, 301):
+        if added:
+            solver.set_added_mass((n % 4) * mass_band)
         target = solver.y.copy()
         target[root_x] = amplitude * (1.0 - np.cos(omega * n * solver.dt))
         solver.step(zero, target)
-        work.add(zero)
-        excess.append(solver.kinetic_energy() + solver.strain_energy() - work.allowed)
+        work.add()
+        excess.append(work.energy() - work.allowed)
     scale = work.allowed
     assert scale > 0.0
     if a2 == 0.0:

@@ -480,7 +480,11 @@ class CorotationalNewmark(NewmarkIntegrator):
 
     def strain_energy(self) -> float:
         r""":math:`U = \sum_e \tfrac12 (N\bar u + M_1\bar\theta_1 + M_2\bar\theta_2)`."""
-        return self._kernels.strain_energy(self.y)
+        return self.strain_energy_at(self.y)
+
+    def strain_energy_at(self, y) -> float:
+        """The strain energy at ``y``."""
+        return self._kernels.strain_energy(np.asarray(y, dtype=np.float64))
 
 
 def static_solve(beam, F, n_increments=10, tol=NEWTON_TOL, max_iter=NEWTON_MAX_ITER):

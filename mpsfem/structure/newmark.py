@@ -304,20 +304,24 @@ class NewmarkIntegrator:
         r""":math:`T = \tfrac12 \dot y^T M \dot y`."""
         return 0.5 * banded.quadratic_form(self._mass, self.v)
 
-    def reaction(self, force) -> np.ndarray:
-        r"""The supports' reaction at the current state under the external ``force``: the
-        residual of Eq. (2) on the constrained dofs,
+    def balance_force(self, y, v, a) -> np.ndarray:
+        r"""The external force the state ``(y, v, a)`` is in balance with under the current
+        inertia, Eq. (2) read from left to right,
 
-        .. math:: R_c = \left[(M + M_a)\ddot y + C\dot y + f_{int}(y) - F\right]_c,
+        .. math:: P = (M + M_a)\ddot y + C\dot y + f_{int}(y):
 
-        zero on the free dofs (where the step solved Eq. 2). With it,
-        :math:`F + R` is every force that does work on the beam, the clamp's driving of
-        a rolling tank's baffle included."""
-        out = self.internal_force(self.y) + self.damping_force(self.y, self.v) - force
-        banded.matvec_add(self._inertia, self.a, out)
-        reaction = np.zeros(self.beam.ndof)
-        reaction[self._constrained] = out[self._constrained]
-        return reaction
+        at a state a step reached, the applied force on the free dofs (where the step
+        solved Eq. 2) and the applied force plus the supports' reaction on the constrained
+        ones."""
+        out = self.internal_force(y) + self.damping_force(y, v)
+        banded.matvec_add(self._inertia, np.asarray(a, dtype=np.float64), out)
+        return out
+
+    def inertial_energy(self, y, v) -> float:
+        r""":math:`\tfrac12\dot y^T (M + M_a)\dot y + U(y)` with the current inertia (of the
+        structure alone when no added mass is set)."""
+        return (0.5 * banded.quadratic_form(self._inertia, np.asarray(v, dtype=np.float64))
+                + self.strain_energy_at(y))
 
 
 class LinearNewmark(NewmarkIntegrator):
@@ -376,4 +380,8 @@ class LinearNewmark(NewmarkIntegrator):
 
     def strain_energy(self) -> float:
         r""":math:`U = \tfrac12 y^T K y`."""
-        return 0.5 * banded.quadratic_form(self._stiffness0, self.y)
+        return self.strain_energy_at(self.y)
+
+    def strain_energy_at(self, y) -> float:
+        r""":math:`U = \tfrac12 y^T K y` at ``y``."""
+        return 0.5 * banded.quadratic_form(self._stiffness0, np.asarray(y, dtype=np.float64))

@@ -96,52 +96,81 @@ def displacement_component(beam, ux, uy, theta, component: str) -> float:
 
 
 class LoadWork:
-    r"""The work done on a beam by everything outside it,
+    r"""The energy put into a beam from outside it since the start,
 
     .. math:: W = \sum_n \tfrac12 (P_n + P_{n+1})\cdot(y_{n+1} - y_n),
-              \qquad P = F + R,
 
-    the external nodal force :math:`F` of each step and, where the supports move
-    (``moving_supports``: a clamp following a rolling tank), their reaction :math:`R`
-    (:meth:`mpsfem.structure.newmark.NewmarkIntegrator.reaction`); a support at rest does
-    no work. For the average-acceleration rule on a linear beam the trapezoid makes the
-    discrete balance :math:`T + U = W - ` (damping) exact; the guard
-    (:func:`check_structure`) compares the beam's energy with it."""
+    the work of the external force :math:`P` of each step, summed with the trapezoid that
+    makes the average-acceleration rule's energy balance
+    :math:`E_{n+1} - E_n = \tfrac12 (P_n + P_{n+1})\cdot(y_{n+1} - y_n) -` (damping)
+    exact on a linear beam, :math:`E` its kinetic and strain energy.
 
-    def __init__(self, integrator, force, moving_supports: bool):
-        self.integrator, self.moving = integrator, moving_supports
+    Two forms. With ``from_state`` false (a structure-only run: supports at rest, the
+    inertia fixed) :math:`P` is the applied force given to :meth:`add`. With it true (a
+    coupled run) :math:`P` is read from the states at both ends of the step
+    (:meth:`~mpsfem.structure.newmark.NewmarkIntegrator.balance_force`), the supports'
+    reaction included (a clamp following a rolling tank does work), both under the inertia
+    the step was taken with, and :math:`E` is that of the step's inertia, the added-mass
+    estimate included (``inertial_energy``); the energy a change of the estimate between
+    steps gives the state, :math:`\tfrac12\dot y_n^T(\hat M_a' - \hat M_a)\dot y_n`, is
+    added in, so the balance stays exact while the estimate moves (a wave wetting a dry
+    tip: a jump from zero)."""
+
+    def __init__(self, integrator, force=None, from_state: bool = False):
+        self.integrator, self.from_state = integrator, from_state
         self.total = 0.0
-        self.initial = integrator.kinetic_energy() + integrator.strain_energy()
-        self.load = self._load(force)
-        self.y = integrator.y.copy()
+        g = integrator
+        self.state = (g.y.copy(), g.v.copy(), g.a.copy())
+        self.load = None if from_state else np.asarray(force, dtype=np.float64).copy()
+        self.initial = self.energy()
+        self.end_energy = self.initial  # the energy at the last step's end, its inertia
+        self.peak = self.initial  # the largest allowed energy so far
 
-    def _load(self, force) -> np.ndarray:
-        force = np.asarray(force, dtype=np.float64)
-        return force + self.integrator.reaction(force) if self.moving else force.copy()
+    def energy(self) -> float:
+        """The beam's energy now, in the form the balance is kept in."""
+        g = self.integrator
+        if self.from_state:
+            return g.inertial_energy(g.y, g.v)
+        return g.kinetic_energy() + g.strain_energy()
 
-    def add(self, force) -> None:
-        """The step just taken, under ``force`` at its end."""
-        load, y = self._load(force), self.integrator.y
-        self.total += 0.5 * float(np.dot(self.load + load, y - self.y))
-        self.load, self.y = load, y.copy()
+    def add(self, force=None) -> None:
+        """The step just taken (under ``force`` at its end, without ``from_state``)."""
+        g = self.integrator
+        y0, v0, a0 = self.state
+        if self.from_state:
+            self.total += g.inertial_energy(y0, v0) - self.end_energy
+            start, end = g.balance_force(y0, v0, a0), g.balance_force(g.y, g.v, g.a)
+        else:
+            start, end = self.load, np.asarray(force, dtype=np.float64).copy()
+            self.load = end
+        self.total += 0.5 * float(np.dot(start + end, g.y - y0))
+        self.state = (g.y.copy(), g.v.copy(), g.a.copy())
+        self.end_energy = self.energy()
+        self.peak = max(self.peak, self.allowed)
 
     @property
     def allowed(self) -> float:
-        """The most energy the beam can hold: its initial energy plus the work done on it."""
+        """The most energy the beam can hold: its initial energy plus what was put in."""
         return self.initial + self.total
 
 
-def check_structure(integrator, step: int, t: float, work: float) -> None:
+def check_structure(integrator, step: int, t: float, work: float, energy=None,
+                    scale=None) -> None:
     """NaN/inf and energy-growth guards of a beam's ``integrator`` (``work``: its initial
-    energy plus the work done on it, :attr:`LoadWork.allowed`): its kinetic and strain
-    energy may exceed that by GUARDS.energy_growth of it."""
+    energy plus the work done on it, :attr:`LoadWork.allowed`): its ``energy`` (kinetic
+    and strain if not given, :meth:`LoadWork.energy`) may exceed that by GUARDS.energy_growth
+    of ``scale`` (``work`` if not given; :attr:`LoadWork.peak` for a beam that gives
+    energy back)."""
     y = integrator.y
     if not np.all(np.isfinite(y)):
         worst = int(np.flatnonzero(~np.isfinite(y))[0])
         raise RunStopped(f"step {step}, t = {t:.6g} s: non-finite structure displacement "
                          f"at dof {worst} (node {worst // 3})")
-    energy = integrator.kinetic_energy() + integrator.strain_energy()
-    limit = (1 + GUARDS.energy_growth) * max(work, 0.0) + GUARDS.energy_floor * max(1.0, abs(work))
+    if energy is None:
+        energy = integrator.kinetic_energy() + integrator.strain_energy()
+    scale = max(work, 0.0) if scale is None else scale
+    limit = (max(work, 0.0) + GUARDS.energy_growth * scale
+             + GUARDS.energy_floor * max(1.0, abs(work)))
     if energy > limit:
         raise RunStopped(f"step {step}, t = {t:.6g} s: structure energy {energy:.6g} exceeds "
                          f"the work done on it {work:.6g} (energy growth: unstable)")
@@ -176,7 +205,7 @@ class StructureRunner:
         self.part = build_structure(self.spec)
         force = self.part.force(0.0)
         self.part.integrator.initialise(force)
-        self.work = LoadWork(self.part.integrator, force, moving_supports=False)
+        self.work = LoadWork(self.part.integrator, force)
 
     def advance(self, step: int, t: float) -> None:
         integrator = self.part.integrator
