@@ -465,7 +465,7 @@ class CoupledRunner:
         baffle, solver = self.baffle, self.fluid.solver
         integrator = baffle.part.integrator
         fluid_state, beam_state = self.saved
-        y_n, v_n, a_n = beam_state[:3]
+        y_n, v_n, a_n, _ = beam_state
         dt = integrator.dt
         half = 0.5 * baffle.added
         load = baffle.fluid_load()

@@ -20,10 +20,11 @@ class Guards:
     """Thresholds of the stability guards (one place for all of them).
 
     energy_growth: the structure's mechanical energy may exceed the work done on it by
-    this relative margin before the run is stopped (of the largest energy put in so far,
-    in a coupled run: a rolling tank's clamp takes back what it gives each half roll). For linear Newmark (average
-    acceleration) the discrete energy balance is exact, so any visible excess means
-    instability; the co-rotational form balances energy only approximately.
+    this relative margin before the run is stopped (in a coupled run, of the largest
+    energy put in so far: a rolling tank's clamp takes back what it gives each half
+    roll). For linear Newmark (average acceleration) the discrete energy balance is
+    exact, so any visible excess means instability; the co-rotational form balances
+    energy only approximately.
     coupling_energy: the mechanical energy of a coupled system in a tank at rest may rise
     above its initial value by this fraction of the fluid's initial potential energy
     (:class:`CouplingEnergy`).
