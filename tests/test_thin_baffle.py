@@ -12,11 +12,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import scipy.sparse as sp
 
 from mpsfem.coupled import CoupledRunner
 from mpsfem.coupling import FACE_MINUS, FACE_PLUS
 from mpsfem.fluid.part import FluidRunner
-from mpsfem.fluid.settings import WALL
+from mpsfem.fluid.settings import DUMMY, WALL
 from mpsfem.guards import RunStopped
 from mpsfem.scene import load_scene
 
@@ -60,6 +61,29 @@ def test_each_face_is_seen_from_its_own_side_only():
         assert np.all(faces == side)
         if i in beside and q.y[i] < 0.064:
             assert np.any(q.driven[seen] & (q.kind[seen] == 1))
+
+
+@pytest.mark.parametrize("path", [SCENES / f"still_{name}.toml" for name in
+                                  ("floor", "side", "ceiling", "both_ends")]
+                         + [SCENES / "one_sided_wall.toml"], ids=lambda p: p.stem)
+def test_the_pairs_kept_and_the_pressure_matrix_are_symmetric(path):
+    """i sees k exactly when k sees i, in every clamp configuration and beside the tank
+    walls laid once per side (they lie farther from the centre line than the faces: rows
+    beyond the faces' reach that hold one must be cut by the same rule), so the PPE
+    matrix is symmetric, as the conjugate-gradient solve needs."""
+    runner = CoupledRunner(load_scene(path, []))
+    runner.start()
+    solver = runner.fluid.solver
+    q, (start, end, j) = solver.particles, solver.nbr.large
+    rows = np.repeat(np.arange(len(q)), end - start)
+    cols = np.concatenate([j[a:b] for a, b in zip(start, end)])
+    live = q.kind[cols] != DUMMY
+    pairs = set(zip(rows[live].tolist(), cols[live].tolist()))
+    assert np.any(q.side[q.kind != DUMMY][~q.driven[q.kind != DUMMY]] != 0)  # walls laid per side
+    assert pairs == {(k, i) for i, k in pairs}
+    matrix, _ = solver._matrix()
+    a = sp.csr_matrix((matrix.data, matrix.indices, matrix.indptr))
+    assert abs(a - a.T).max() <= 1e-12 * abs(a).max()
 
 
 @functools.lru_cache(maxsize=None)
@@ -123,24 +147,17 @@ def tank_wall_error():
 
 @pytest.mark.slow
 @pytest.mark.parametrize("name, free_tip", [
-    ("floor", True), ("side", True),
-    pytest.param("ceiling", True, marks=pytest.mark.xfail(
-        reason="the water enclosed under the lid left of the gate, which meets the rest "
-               "only through the 3 l0 gap under the tip, loads the gate's left face with "
-               "0.873 of rho g (eta - y) (steady from t = 1 s to 3 s; the right face "
-               "1.025): the still lattice does not flow through the gap to even out the "
-               "pressure offset of its initial packing", strict=True)),
-    ("both_ends", False)])
+    ("floor", True), ("side", True), ("ceiling", True), ("both_ends", False)])
 def test_still_water_keeps_its_particles_and_loads_both_faces_hydrostatically(name, free_tip):
     """2 s of still water: the guards stay quiet (no particle through a face, none out
     of the tank, Courant below its limit), no particle is lost, and each wet face
     carries its hydrostatic load (0.5 s means) within 2 % or within the accuracy of the
     tank's own walls in the same solver at the same l0 (:func:`tank_wall_error`),
     whichever is larger: the faces are walls as good as the tank's (measured: floor
-    0.997 / 0.998, side 0.998 / 0.990, both ends 1.038 / dry). The last station of a
-    free tip is left out: its wall particle has half of the water beyond the tip in its
-    support only and carries the pressure of the corner. The dry underside of the
-    container's floor carries no pressure."""
+    1.019 / 1.019, side 0.975 / 0.992, ceiling 0.955 / 1.067 against a tolerance of 0.070,
+    both ends 1.017 / dry). The last station of a free tip is left out: its wall particle
+    has half of the water beyond the tip in its support only and carries the pressure of
+    the corner. The dry underside of the container's floor carries no pressure."""
     bp, p, h, _, before, after = still_water(name)
     assert after == before
     tolerance = max(0.02, tank_wall_error())
@@ -160,11 +177,10 @@ def test_still_water_stays_still_away_from_a_free_tip(name):
     """The largest speed over the last 0.5 s of the 2 s of the fluid farther than 3 l0
     from a free tip stays below 10 % of sqrt(g h): no jet at a clamp or along a face
     (the still tank without a baffle holds 2.9 % of it at this l0, the free-surface
-    particles' jitter; measured 2.9 / 3.9 / 3.6 / 4.6 % for floor, side, ceiling, both
-    ends). Within 3 l0 of a free tip the fluid is stiller than that at the floor and
-    ceiling tips (the fastest particle of the whole tank 2.9 and 3.6 %), not at the side
-    tip (9.9 %, 0.096 m/s beside the tip): beyond the tip each fluid particle sees the face
-    of its side of the extended centre line, whose layers stand across that line for
-    t < l0."""
+    particles' jitter; measured 1.4 / 4.4 / 7.2 / 5.5 % for floor, side, ceiling, both
+    ends). Within 3 l0 of a free tip the fluid is stiller than that at the floor tip (the
+    fastest particle of the whole tank 1.4 %), not at the side tip (10.3 %) nor at the
+    ceiling's (25.8 %): beyond the tip each fluid particle sees the face of its side of
+    the extended centre line, whose layers stand across that line for t < l0."""
     *_, (_, away), _, _ = still_water(name)
     assert away < 0.1 * np.sqrt(9.81 * 0.096)

@@ -165,19 +165,26 @@ def centre_line_sides(x, y, bx, by, seg_off, seg):
 
 @numba.njit(cache=True)
 def _pair_crosses(x, y, i, k, bx, by, seg_off, seg):
-    """The pair (i, k) crosses one of the segments near i. A segment whose bounding box
-    misses the pair's cannot cross it: that test (four comparisons) rejects most segments
-    before the orientation test of :func:`crosses`."""
-    xi, yi, xk, yk = x[i], y[i], x[k], y[k]
-    lo_x, hi_x = min(xi, xk), max(xi, xk)
-    lo_y, hi_y = min(yi, yk), max(yi, yk)
+    """The pair (i, k) crosses one of the segments near i: its ends lie strictly on either
+    side of the segment's line and the segment's ends not strictly on one side of the
+    pair's (a pair through a vertex of the centre line crosses it; the proper crossing of
+    :func:`crosses` would let it through both segments that meet there). The ends are
+    taken lower index first, so that rows i and k decide the pair with the same floating
+    point operations and the list stays symmetric. A segment whose bounding box misses
+    the pair's cannot cross it: that test (four comparisons) rejects most segments
+    before the orientations."""
+    lo, hi = min(i, k), max(i, k)
+    px, py, qx, qy = x[lo], y[lo], x[hi], y[hi]
+    lo_x, hi_x = min(px, qx), max(px, qx)
+    lo_y, hi_y = min(py, qy), max(py, qy)
     for t in range(seg_off[i], seg_off[i + 1]):
         s = seg[t]
         ax, ay, ex, ey = bx[s], by[s], bx[s + 1], by[s + 1]
         if (max(ax, ex) < lo_x or min(ax, ex) > hi_x or max(ay, ey) < lo_y
                 or min(ay, ey) > hi_y):
             continue
-        if crosses(xi, yi, xk, yk, ax, ay, ex, ey):
+        if (_cross(ax, ay, ex, ey, px, py) * _cross(ax, ay, ex, ey, qx, qy) < 0.0
+                and _cross(px, py, qx, qy, ax, ay) * _cross(px, py, qx, qy, ex, ey) <= 0.0):
             return True
     return False
 

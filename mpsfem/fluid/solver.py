@@ -246,14 +246,18 @@ class FluidSolver:
         return self._cut(nbr) if self.barrier is not None else nbr
 
     def _reach(self) -> float:
-        """Distance from the centre line within which a particle may have a structure
-        particle among its neighbours: the structure's farthest particle from it (at the
-        start; the faces' layers keep their offsets) plus the list's largest radius, and
-        one l0 more for the centre line's chords under deformation."""
+        """Distance from the centre line within which a particle may have a sided particle
+        (a face's, or a tank-wall particle laid for one side) among its neighbours: the
+        farthest sided particle from it (at the start; the faces' layers keep their
+        offsets, the tank walls their place) plus the list's largest radius, and one l0
+        more for the centre line's chords under deformation. Every row that holds a
+        sided particle is then cut by the same rule as the sided particle's own row, and
+        the pairs kept stay symmetric (so does the PPE matrix)."""
         q, r = self.particles, self.radii
         bx, by = self.barrier()
-        sx = np.ascontiguousarray(q.x[q.driven])
-        sy = np.ascontiguousarray(q.y[q.driven])
+        sided = q.side != 0
+        sx = np.ascontiguousarray(q.x[sided])
+        sy = np.ascontiguousarray(q.y[sided])
         seg_off, seg = near_segments(sx, sy, bx, by, np.inf)
         _, d, _ = centre_line_sides(sx, sy, bx, by, seg_off, seg)
         return (float(d.max()) if d.size else 0.0) + r.large + r.skin + r.l0

@@ -150,8 +150,8 @@ coupled:
       reference: {folder: data/reference/case1, rms: 0.3, period: 0.1}
       regression:
         status: ok
-        tip_amplitude_mm: {value: 9.829, rtol: 0.05}
-        tip_period_s: {value: 1.6375, rtol: 0.05}
+        tip_amplitude_mm: {value: 10.08, rtol: 0.05}
+        tip_period_s: {value: 1.6668, rtol: 0.05}
         fluid_particles: {value: 518, atol: 0}
     case2:
       scene: workflow/scenes/case2.toml
@@ -164,8 +164,8 @@ coupled:
       reference: {folder: data/reference/case2, rms: 0.3, period: 0.1}
       regression:
         status: ok
-        tip_amplitude_mm: {value: 88.26, rtol: 0.05}
-        tip_period_s: {value: 1.1704, rtol: 0.05}
+        tip_amplitude_mm: {value: 88.47, rtol: 0.05}
+        tip_period_s: {value: 1.1713, rtol: 0.05}
         fluid_particles: {value: 1036, atol: 0}
     case3:
       scene: workflow/scenes/case3.toml
@@ -199,7 +199,8 @@ stability:
       scene: tests/scenes/one_sided_wall.toml
       l0: 0.005
       probe: tip_x
-      set: {fluid.blocks: "[{min = [0.0, 0.0], max = [0.04, 0.1]}]", fluid.dt: 2.5e-4}
+      set: {fluid.blocks: "[{min = [0.0, 0.0], max = [0.04, 0.1]}]", fluid.dt: 2.5e-4,
+            walls: "[{name = \"tank\", points = [[0.0, 0.0], [0.2, 0.0], [0.2, 0.2], [0.0, 0.2]], closed = true}]"}
     wall: {scene: tests/scenes/one_sided_wall.toml, l0: 0.005, probe: tip_x}
   base: {case: case1, scheme: added_mass, k: 10, courant: 0.1, end: 1.0}
   panels:

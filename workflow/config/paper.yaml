@@ -227,14 +227,17 @@ stability:
     case3: {scene: workflow/scenes/case3.toml, depth: 0.0574, l0: 0.0082, probe: tip_x}
     # the one-sided wall of the tests (l0 = 5 mm) with its water as a column 4 cm wide:
     # the column collapses and slams into the wall; half the scene's fluid dt (with it the
-    # front, at 2.1 m/s, stopped on the Courant guard at t = 0.1 s)
+    # front, at 2.1 m/s, stopped on the Courant guard at t = 0.1 s); the tank closed by a
+    # lid 0.2 m up (open, the jet up the wall leaves over the tank's side walls at
+    # t = 0.48 s and the domain guard stops the run)
     slam:
       scene: tests/scenes/one_sided_wall.toml
       l0: 0.005
       probe: tip_x
-      set: {fluid.blocks: "[{min = [0.0, 0.0], max = [0.04, 0.1]}]", fluid.dt: 2.5e-4}
-    # the one-sided wall in still water, for the energy drift of a long run (5 s: at
-    # 16 ms per step on the shared machine a 60 s run would take 30 min alone)
+      set: {fluid.blocks: "[{min = [0.0, 0.0], max = [0.04, 0.1]}]", fluid.dt: 2.5e-4,
+            walls: "[{name = \"tank\", points = [[0.0, 0.0], [0.2, 0.0], [0.2, 0.2], [0.0, 0.2]], closed = true}]"}
+    # the one-sided wall in still water, for the energy drift of a long run (5 s and
+    # 60 s, 120,000 steps at about 4 ms)
     wall: {scene: tests/scenes/one_sided_wall.toml, l0: 0.005, probe: tip_x}
   base: {case: case1, scheme: added_mass, k: 10, courant: 0.1, end: 1.5}
   panels:
@@ -272,6 +275,6 @@ stability:
       settings: {case: slam, end: 0.6}
       reference: {y: added_mass}
     drift:
-      x: {key: end, label: "end time (s)", values: [5.0]}
+      x: {key: end, label: "end time (s)", values: [5.0, 60.0]}
       y: {key: structure.a1, label: "mass damping $a_1$ (1/s)", values: [0.0, 300.0]}
       settings: {case: wall}
