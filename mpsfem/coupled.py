@@ -46,8 +46,8 @@ positive one, both of order :math:`\Delta t_s`.
   Schwendeman 2014, J. Comput. Phys. 269, 108; Li, Henshaw, Banks, Schwendeman & Main
   2016, J. Comput. Phys. 312, 272). The two :math:`\hat M_a` terms cancel as
   :math:`\ddot y_{n+1} - \bar a_n = O(\Delta t_s)`, so the scheme is consistent with
-  the coupled problem, with no tuned parameter. Its estimate (below) is exact for a
-  uniform acceleration and over-estimates the short modes; once the structure step
+  the coupled problem, with no tuned parameter. Its estimate (below) is exact for the
+  beam's first dry mode and over-estimates the shorter modes; once the structure step
   resolves the second mode, that over-estimate is the negative damping above.
 * ``implicit``: the structure step is iterated: the beam steps under the window's load,
   the window's k fluid steps are run again from their start with the baffle at the new
@@ -71,8 +71,19 @@ normal with the fluid at rest (:meth:`mpsfem.fluid.solver.FluidSolver.pressure_r
 the response of Eq. 9's averaged pressure to a unit acceleration) becomes nodal forces
 :math:`f_i`; node i carries :math:`\hat m_i = \max(0, -f_i\cdot n_i)` (the row sums of the
 added-mass matrix on the normal translations), spread along the beam as the consistent
-transverse mass of a distributed added mass (:func:`added_mass_band`). The time series
-records the estimate's ratio to the baffle's mass (``added_mass_ratio``).
+transverse mass of a distributed added mass (:func:`added_mass_band`), and scaled by
+:math:`c = \min(1, \phi^T M_a \phi / \phi^T \hat M_a \phi)` with :math:`\phi` the beam's
+first dry mode (:func:`first_dry_mode`) and :math:`M_a\phi` the fluid's answer to the
+baffle moving in that shape (a second response). Row sums alone over-estimate every
+mode but the uniform translation: for an added-mass matrix :math:`A` with entries
+:math:`A_{ij} \ge 0` (a push anywhere on the baffle loads every node against it), the
+lumped :math:`L = \mathrm{diag}(A\mathbf 1)` gives
+:math:`x^T (L - A) x = \tfrac12\sum_{ij} A_{ij}(x_i - x_j)^2 \ge 0`. On a cantilever the
+first mode's estimate came out 1.5 times its added mass in potential flow (the one-sided
+wall, tests/test_added_mass.py), a negative damping that grows with the mass ratio;
+scaled, the first mode's estimate is the fluid's own and every other mode's excess
+shrinks by the same factor. The time series records the estimate's ratio to the baffle's mass
+(``added_mass_ratio``).
 
 The baffle is loaded by the pressure the fluid's own gradient uses: with
 ``fluid.clamp_negative_pressure`` (the default) a negative pressure acts as zero on the
@@ -159,6 +170,21 @@ def nodal_added_mass(force, velocity) -> np.ndarray:
     return np.maximum(0.0, -(force[0::3] * velocity[0::3] + force[1::3] * velocity[1::3]))
 
 
+def first_dry_mode(beam) -> np.ndarray:
+    r"""The beam's first mode of free vibration in vacuum, :math:`K\phi = \omega^2 M\phi` on
+    the free dofs (zero on the constrained ones), scaled so that its largest translation
+    along the beam's normal is +1."""
+    import scipy.linalg
+
+    free = beam.free
+    _, vectors = scipy.linalg.eigh(beam.stiffness()[np.ix_(free, free)],
+                                   beam.mass()[np.ix_(free, free)], subset_by_index=[0, 0])
+    mode = np.zeros(beam.ndof)
+    mode[free] = vectors[:, 0]
+    normal = mode[0::3] * beam.normal[0] + mode[1::3] * beam.normal[1]
+    return mode / normal[np.argmax(np.abs(normal))]
+
+
 def added_mass_band(beam, y, masses) -> np.ndarray:
     r"""Lower band (:mod:`mpsfem.structure.banded`) of the added-mass estimate: the
     consistent transverse mass (:func:`mpsfem.structure.beam.local_transverse_mass`) of a
@@ -208,6 +234,7 @@ class Baffle:
         self.dt_fluid = scene.fluid.dt
         self.scheme, self.low_pass = scene.coupling.scheme, scene.coupling.low_pass
         self.added = np.zeros((HALF_BANDWIDTH + 1, self.beam.ndof))  # band of the M_a estimate
+        self.mode = first_dry_mode(self.beam)  # the shape the estimate is scaled on
         self.masses = np.zeros(self.beam.n_elements + 1)  # nodal added masses, kg/m
         self.estimates = deque(maxlen=ADDED_MASS_MEMORY)  # the last nodal estimates
         self.v_window = None  # the nodal velocity the fluid saw over the last structure step
@@ -283,7 +310,9 @@ class Baffle:
 
     def estimate_added_mass(self, response) -> None:
         """Refresh the added-mass estimate (module docstring) from ``response``, a
-        callable giving the face particles' pressure for their velocities ``(u, v)``.
+        callable giving the face particles' pressure for their velocities ``(u, v)``:
+        the row sums of a unit normal velocity, scaled to the added mass of the first dry
+        mode.
 
         Each node carries the mean of its last ADDED_MASS_MEMORY estimates: the estimate
         of one step follows the free-surface flags of the particles beside the face, and
@@ -292,12 +321,34 @@ class Baffle:
         inertia of the module docstring), one below it lets the exchange's instability
         through."""
         y = self.part.integrator.y
-        v = self.unit_normal_velocity()
-        _, _, u_p, v_p = baffle_kinematics(self.beam, y, v, self.particles)
-        f = nodal_forces(self.beam, y, self.particles, response(u_p, v_p))
-        self.estimates.append(nodal_added_mass(f, v))
+        n = self.unit_normal_velocity()
+        masses = nodal_added_mass(self.answer(response, y, n), n)
+        band = added_mass_band(self.beam, y, masses)
+        shape = self.mode_velocity(n)
+        estimated = banded.quadratic_form(band, shape)
+        exact = -float(self.answer(response, y, shape) @ shape)
+        scale = min(1.0, max(0.0, exact) / estimated) if estimated > 0.0 else 0.0
+        self.estimates.append(scale * masses)
         self.masses = np.mean(self.estimates, axis=0)
         self.added = added_mass_band(self.beam, y, self.masses)
+
+    def answer(self, response, y, velocity) -> np.ndarray:
+        """Nodal forces of the fluid's pressure ``response`` to the baffle's nodes moving
+        at ``velocity``, from the current configuration ``y``."""
+        _, _, u_p, v_p = baffle_kinematics(self.beam, y, velocity, self.particles)
+        return nodal_forces(self.beam, y, self.particles, response(u_p, v_p))
+
+    def mode_velocity(self, normal) -> np.ndarray:
+        """Nodal velocities of the first dry mode's shape on the current configuration:
+        each node along its own ``normal`` (:meth:`unit_normal_velocity`) by the mode's
+        normal translation, the rotations at the mode's."""
+        mode = self.mode
+        along = mode[0::3] * self.beam.normal[0] + mode[1::3] * self.beam.normal[1]
+        v = np.empty(self.beam.ndof)
+        v[0::3] = along * normal[0::3]
+        v[1::3] = along * normal[1::3]
+        v[2::3] = mode[2::3]
+        return v
 
     def fluid_load(self) -> np.ndarray:
         """Step (3): the nodal forces of the pressures (and collision impulses) averaged

@@ -11,6 +11,7 @@ from beam_helpers import dense_from_band
 from mpsfem.coupled import CoupledRunner, added_mass_band, nodal_added_mass
 from mpsfem.coupling import baffle_kinematics
 from mpsfem.scene import load_scene
+from mpsfem.structure import banded
 from mpsfem.structure.beam import Beam, Section
 
 ONE_SIDED = Path(__file__).resolve().parent / "scenes" / "one_sided_wall.toml"
@@ -78,11 +79,14 @@ def test_pressure_response_is_the_dense_solve_of_the_last_step_matrix(wall_runne
     assert abs(p[wall_runner.index]).max() > 10.0
 
 
-def test_estimate_is_of_the_order_of_the_potential_flow_added_mass(wall_runner):
-    """The estimate's total for a uniform normal acceleration of the wall against linear
-    potential flow in the same compartment (mpsfem.wet_modes, the wall wet to the still
-    depth, free surface p = 0): the same order (measured: 0.70 of it; the pressure one
-    step gives, without the particles' later answer)."""
+def test_estimate_holds_the_potential_flow_added_mass_of_the_first_mode(wall_runner):
+    """Against linear potential flow in the same compartment (mpsfem.wet_modes, the wall
+    wet to the still depth, free surface p = 0): the row sums of the fluid's answer to a
+    uniform normal velocity hold the added mass of a uniform translation within 15 %
+    (measured: 0.93 of it; the pressure one step gives, without the particles' later
+    answer), and over-estimate that of the first dry mode by more than a fifth (measured:
+    1.44 times; module docstring of mpsfem.coupled); scaled to the fluid's answer to the
+    mode's shape, the estimate holds the first mode's within 15 % (measured: 1.05)."""
     from mpsfem.wet_modes import added_mass_matrix
 
     baffle = wall_runner.baffle
@@ -90,7 +94,20 @@ def test_estimate_is_of_the_order_of_the_potential_flow_added_mass(wall_runner):
     scene = wall_runner.scene
     depth, wall = scene.fluid.blocks[0].max[1], scene.structure
     face = wall.root[0] - 0.5 * wall.thickness
-    potential = added_mass_matrix(2 * face, depth, face, wall.tip[1] - wall.root[1],
-                                  scene.fluid.rho, sides="left", n_modes=1,
-                                  shapes=lambda y: np.ones_like(y))[0, 0]
-    assert 0.5 < baffle.masses.sum() / potential < 1.5
+    length = wall.tip[1] - wall.root[1]
+    beam, y = baffle.beam, baffle.part.integrator.y
+    along = baffle.mode[0::3] * beam.normal[0] + baffle.mode[1::3] * beam.normal[1]
+    heights = beam.nodes[:, 1] - wall.root[1]
+
+    def potential(shape):
+        return added_mass_matrix(2 * face, depth, face, length, scene.fluid.rho, sides="left",
+                                 shapes=lambda s: shape(s)[None, :])[0, 0]
+
+    uniform = potential(np.ones_like)
+    first = potential(lambda s: np.interp(s, heights, along))
+    normal = baffle.unit_normal_velocity()
+    rows = nodal_added_mass(baffle.answer(wall_runner.pressure_response, y, normal), normal)
+    shape = baffle.mode_velocity(normal)
+    assert rows.sum() == pytest.approx(uniform, rel=0.15)
+    assert banded.quadratic_form(added_mass_band(beam, y, rows), shape) > 1.2 * first
+    assert banded.quadratic_form(baffle.added, shape) == pytest.approx(first, rel=0.15)

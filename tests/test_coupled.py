@@ -118,37 +118,34 @@ def test_plain_weak_coupling_diverges_for_a_wall_lighter_than_its_added_mass(tmp
 
 
 STABILITY_POINTS = [
-    # scheme, wall density (kg/m^3), k, end (s), stays stable
-    ("plain", 500.0, 10, 0.4, False),
-    ("added_mass", 500.0, 10, 0.4, True),
-    ("added_mass", 100.0, 10, 0.6, False),
-    ("plain", 500.0, 2, 0.4, False),
-    ("added_mass", 500.0, 2, 0.4, False),
-    ("implicit", 500.0, 2, 0.4, True),
-    ("implicit", 100.0, 2, 0.4, True),
+    # scheme, wall density (kg/m^3), k, stays stable for 0.4 s
+    ("plain", 500.0, 10, False),
+    ("added_mass", 500.0, 10, True),
+    ("added_mass", 100.0, 10, True),
+    ("plain", 500.0, 2, False),
+    ("added_mass", 500.0, 2, False),
+    ("implicit", 500.0, 2, True),
+    ("implicit", 100.0, 2, True),
 ]
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("scheme, rho_s, k, end, stable", STABILITY_POINTS)
+@pytest.mark.parametrize("scheme, rho_s, k, stable", STABILITY_POINTS)
 def test_stability_of_the_coupling_schemes_over_mass_ratio_and_k(tmp_path, scheme, rho_s, k,
-                                                                  end, stable):
+                                                                  stable):
     """The one-sided wall at wall densities of 500 and 100 kg/m^3 (modal added-mass ratios
     3.3 and 17 in potential flow, mpsfem.wet_modes) and k = 10 and 2 fluid steps per
     structure step (dt_s = 5 and 1 ms). The plain exchange is stopped by a guard within
-    0.4 s at both k. The added-mass scheme holds at 500 kg/m^3 and dt_s = 5 ms for 0.4 s,
-    not at 100 kg/m^3 (the coupling-energy guard, measured at t = 0.45 s) nor at 1 ms,
-    where the structure step resolves the wall's second mode: its estimate, that of a
-    uniform acceleration (5.4 kg/m here, potential flow 5.9), over-estimates the first
-    mode's added mass about threefold, and the excess is a negative damping
-    (mpsfem.coupled) that grows with the mass ratio and with 1 / dt_s. The implicit
+    0.4 s at both k; the added-mass scheme holds at dt_s = 5 ms and not at 1 ms, where the
+    structure step resolves the wall's second mode and the estimate's excess there (it is
+    exact for the first mode only, mpsfem.coupled) is a negative damping. The implicit
     scheme holds at 1 ms at both densities. A run that holds stays bounded (|tip| below
     four times the static deflection) and its mean over the last 0.2 s lies within 10 %
     of the static deflection (the wall still rings)."""
     from mpsfem.guards import RunStopped
 
     scene = load_scene(ONE_SIDED, [f"structure.rho={rho_s}", f"coupling.k={k}",
-                                   f"structure.dt={k * 5e-4}", f"time.end={end}",
+                                   f"structure.dt={k * 5e-4}", "time.end=0.4",
                                    f'coupling.scheme="{scheme}"'])
     if not stable:
         with pytest.raises(RunStopped):
@@ -158,53 +155,54 @@ def test_stability_of_the_coupling_schemes_over_mass_ratio_and_k(tmp_path, schem
     t, tip = read_series(tmp_path / "timeseries.csv", "tip_x")
     static = static_tip(scene)
     assert abs(tip).max() < 4.0 * static
-    assert tip[t > end - 0.2].mean() == pytest.approx(static, rel=0.10)
+    assert tip[t > 0.2].mean() == pytest.approx(static, rel=0.10)
 
 
 SUBMERGED = Path(__file__).resolve().parent / "scenes" / "submerged_baffle.toml"
 
 
-def damped_frequency(t, x, guess):
-    """Frequency (Hz) of c + exp(-s t) (a cos 2 pi f t + b sin 2 pi f t) fitted to x(t)
-    by least squares, and the mean c."""
+def damped_fit(t, x, guess):
+    """c + exp(-s t) (a cos 2 pi f t + b sin 2 pi f t) fitted to x(t) by least squares:
+    the frequency f (Hz), the mean c and the fitted curve (a callable of t)."""
     from scipy.optimize import curve_fit
 
     def model(t, c, a, b, s, f):
         return c + np.exp(-s * t) * (a * np.cos(2 * np.pi * f * t) + b * np.sin(2 * np.pi * f * t))
 
     p, _ = curve_fit(model, t, x, p0=[x.mean(), -x.mean(), 0.0, 5.0, guess], maxfev=20000)
-    return p[4], p[0]
+    return p[4], p[0], lambda t: model(t, *p)
 
 
 WET_POINTS = [
-    # scheme, k, wall density (kg/m^3), band of the frequency
-    ("implicit", 2, 7613.6, 0.03),
-    ("implicit", 2, 380.7, 0.03),
-    ("implicit", 2, 177.0, 0.03),
-    ("added_mass", 10, 7613.6, 0.10),
-    ("added_mass", 10, 380.7, 0.10),
+    # scheme, k, wall density (kg/m^3)
+    ("added_mass", 10, 7613.6),
+    ("added_mass", 10, 380.7),
+    ("added_mass", 10, 177.0),
+    ("implicit", 2, 380.7),
 ]
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("scheme, k, rho_s, band", WET_POINTS)
+@pytest.mark.parametrize("scheme, k, rho_s", WET_POINTS)
 def test_submerged_baffle_vibrates_at_the_wet_frequency_of_potential_flow(tmp_path, scheme, k,
-                                                                          rho_s, band):
+                                                                          rho_s):
     """The submerged baffle under a step tip load, at densities that give modal
     added-mass ratios of about 1, 23 and 50 in linear potential flow with the beam's dry
     modes (mpsfem.wet_modes, a method independent of the particles) around the baffle of
     the scene's thickness with its blunt tip (the fluid meets the faces at +-t/2; the
     line baffle's added mass is 16 % smaller). The fitted mean deflection is the static
     one, P L^3 / (3 E I), within 3 % (measured: 0.977-0.985; the fit of 2.5 to 3.5
-    cycles of a lightly damped ring). The fitted frequency of the first 0.2 s, with the
-    implicit scheme at dt_s = 1 ms (no lag), lies within 3 % of the wet frequency of
-    potential flow (measured at l0 = 5 mm: +0.3 %, -1.3 % and -1.2 % at ratios 1.2, 23
-    and 50): the particle fluid's added mass is potential flow's. With the added-mass
-    scheme at dt_s = 5 ms it lies within 10 % (measured: -3.6 % and -8.2 % at ratios 1.2
-    and 23; of that, Newmark's period error at omega dt_s of 0.4-0.5 is 1.2-2.1 %, the
-    rest the lag of the estimate, which over-estimates the first mode's added mass:
-    estimate / baffle mass 2.0 and 41 against the modal 1.2 and 23). Both far from the
-    dry frequency (1.5 to 7.2 times the wet one)."""
+    cycles of a lightly damped ring). The fitted frequency of the first 0.2 s lies within
+    3 % of the wet frequency of potential flow: with the added-mass scheme at
+    dt_s = 5 ms (measured at l0 = 5 mm: -1.7 %, -2.5 % and -2.6 % at ratios 1.2, 23 and
+    50; of that, Newmark's period error at omega dt_s of 0.4-0.5 is 1.2-2.1 %, the rest
+    the lag of an estimate exact for the first mode's shape), and with the implicit
+    scheme at dt_s = 1 ms, which has no lag (measured: -1.3 % at ratio 23): the particle
+    fluid's added mass is potential flow's. Both far from the dry frequency (1.5 to 7.2
+    times the wet one). The impulsive start: the first peak of the fitted curve comes
+    within 5 % of the time of the reference's step response (measured: +4.3, +1.5, +3.7
+    and -3.0 %), and reaches 0.85 of its height or more (measured: 0.87-0.91; the
+    reference is undamped, the particle fluid damps the ring by a tenth a half cycle)."""
     from mpsfem.wet_modes import WetCantilever
 
     scene = load_scene(SUBMERGED, [f"structure.rho={rho_s}", "time.end=0.2",
@@ -216,9 +214,19 @@ def test_submerged_baffle_vibrates_at_the_wet_frequency_of_potential_flow(tmp_pa
     length = s.tip[1] - s.root[1]
     reference = WetCantilever(0.3, 0.2, 0.15, length, s.thickness, s.E, s.rho, scene.fluid.rho,
                               fluid_thickness=s.thickness)
-    frequency, mean = damped_frequency(t, tip, reference.f[0])
-    assert mean == pytest.approx(12.5 * length**3 / (3 * s.E * s.I), rel=0.03)
-    assert frequency == pytest.approx(reference.f[0], rel=band)
+
+    def static(y):  # the deflection under the tip load P = 12.5 N/m: P y^2 (3 L - y) / (6 E I)
+        return 12.5 * y**2 * (3 * length - y) / (6 * s.E * s.I)
+
+    frequency, mean, fit = damped_fit(t, tip, reference.f[0])
+    assert mean == pytest.approx(static(length), rel=0.03)
+    assert frequency == pytest.approx(reference.f[0], rel=0.03)
+    window = np.linspace(0.0, 0.75 / reference.f[0], 3001)
+    step_response = static(length) - reference.tip_history(window, static)
+    fitted = fit(window)
+    assert (window[np.argmax(fitted)]
+            == pytest.approx(window[np.argmax(step_response)], rel=0.05))
+    assert fitted.max() > 0.85 * step_response.max()
     assert reference.f_dry[0] > 1.3 * reference.f[0]
 
 

@@ -50,10 +50,9 @@ def test_coupling_energy_guard_stops_the_plain_exchange_on_a_light_wall(tmp_path
 def test_coupling_energy_guard_is_quiet_on_the_added_mass_scheme(tmp_path):
     """The scene's own wall (1000 kg/m^3, uniform-translation added-mass ratio 5.4) with
     the added-mass scheme holds for 3 s: the system's energy never rises above its
-    initial value by half the guard's margin (measured: at most 12.8 mJ/m, 0.27 of it,
+    initial value by half the guard's margin (measured: at most 13.2 mJ/m, 0.28 of it,
     in the first 0.4 s as the wall swings out) and ends below it, the wall's damping
-    taking out more than the estimate's excess feeds in (measured: -6.1 mJ/m). At
-    500 kg/m^3 the excess wins: the guard stops the run at t = 2.6 s."""
+    taking out more than the estimate's excess feeds in (measured: -6.9 mJ/m)."""
     scene = load_scene(ONE_SIDED, ["time.end=3.0"])
     assert run_scene(scene, tmp_path, None)["status"] == "ok"
     t, gain = read_series(tmp_path / "timeseries.csv", "energy_gain")
