@@ -153,7 +153,7 @@ fluid:
 # is the seed paper's 2 mm (Table 1) rounded up by 2.5 %. The fluid dt is scaled with l0
 # (2e-4 s at 2.05 mm, Courant sqrt(2 g h) dt / l0 = 0.10 at every level) and the structure
 # dt = k fluid dt with the paper's k = 10; the number of beam elements is the scene's at
-# every level (Case 3 at 2.05 mm: dt 1e-4 s, below). The fluid is the same 606.8 mm wide
+# every level (Case 2 at 4.1 and 2.05 mm, Case 3 at 2.05 mm: half of it, below). The fluid is the same 606.8 mm wide
 # block (74 columns of the coarsest level, centred) at every level, re-made on each
 # level's lattice. The figures show the finest level; the self-convergence error is
 # against it. Wall times measured with l0 = 8, 4, 2 mm (time loop, 2 numba threads,
@@ -185,7 +185,11 @@ coupled:
       depth: 0.1148
       probes: [tip_x]
       figures: {displacement: fig10_case2_tip, snapshots: fig11_case2_snapshots}
-      levels: {l0: [0.0082, 0.0041, 0.00205], dt: [8.0e-4, 4.0e-4, 2.0e-4]}
+      # 4.1 and 2.05 mm at half the scaled dt (2e-4 and 1e-4 s, structure 2e-3 and 1e-3 s
+      # with k = 10): at 4.1 mm and 4e-4 the Courant guard (0.2) stops the run at
+      # t = 3.79 s, a spray particle at 2.05 m/s at the right wall; at 2e-4 it runs its
+      # 5 s (measured: 1,098 s with 2 numba threads). The guard is kept and the step halved.
+      levels: {l0: [0.0082, 0.0041, 0.00205], dt: [8.0e-4, 2.0e-4, 1.0e-4]}
       end: 5.0
       resonance_l0: 0.0041
       reference: {folder: data/reference/case2, rms: 0.3, period: 0.1}
