@@ -197,10 +197,15 @@ def asymmetry(x, y, kind, re, n0):
 
 
 def free_surface(x, y, kind, n, re, n0, f0, beta_low, beta_high, alpha):
-    """1 where n < beta_low n0, or beta_low n0 <= n < beta_high n0 and |F| > alpha f0."""
+    """1 where n < beta_low n0, or beta_low n0 <= n < beta_high n0 and |F| > alpha f0,
+    or i is fluid with no wall/dummy j at r_ij < re, n >= beta_high n0 and |F| > f0."""
     fx, fy = asymmetry(x, y, kind, re, n0)
+    f2 = fx**2 + fy**2
+    _, _, r2 = pairs(x, y)
+    walled = ((r2 < re * re) & (kind != FLUID)[None, :]).any(axis=1)
     band = (n >= beta_low * n0) & (n < beta_high * n0)
-    flag = (n < beta_low * n0) | (band & (fx**2 + fy**2 > (alpha * f0) ** 2))
+    dense = (n >= beta_high * n0) & (kind == FLUID) & ~walled
+    flag = (n < beta_low * n0) | (band & (f2 > (alpha * f0) ** 2)) | (dense & (f2 > f0**2))
     return np.where(kind == DUMMY, 0, flag).astype(np.int8)
 
 

@@ -55,23 +55,20 @@ def test_one_sided_still_water_bends_the_wall_by_the_static_deflection():
     the fluid puts on it: the mean tip over t = 1-2 s (the tip still moves by about 2 % of
     it, rms, with the pressure noise) within 1 % of the linear static solution
     K y = F under the mean nodal fluid load F of the same window (measured: 0.9999 of it).
-    That load is the one a rigid wall of this solver carries: its resultant within 4 % of
+    That load is the one a rigid wall of this solver carries: its resultant within 3 % of
     the mean pressure resultant on the tank's left wall, which holds the same water
-    (measured: 1.016 of it; that wall carries 1.018 of rho g h^2 / 2). Against the closed
-    form the static deflection lies within 5 % (measured: 1.044). Both bands are the
+    (measured: 1.026 of it; that wall carries 1.018 of rho g h^2 / 2). Against the closed
+    form the static deflection lies within 4 % (measured: 1.036). Both bands are the
     spread of the particle method's answer from one realisation to the next, not the
-    coupling's error: over 14 runs of this scene that differ only in round-off (PPE
-    tolerances 1e-9 to 1e-8; solver variants equal to the tolerance) the face's resultant
-    ranged over 0.988-1.036 of the left wall's and the static deflection over
-    1.019-1.044 of the closed form, the surface particles spilling over the wall's top in
-    some runs and not in others. The wall stands 2 l0 above
+    coupling's error: over 6 runs of this scene that differ only in round-off (PPE
+    tolerances 1e-9 to 1e-8) the face's resultant ranged over 1.000-1.026 of the left
+    wall's and the static deflection over 1.018-1.036 of the closed form. The wall stands
+    2 l0 above
     the water (the scene says why), so the closed form is that of h < L, not
     q0 L^4 / (30 E I). Settled, fluid and beam agree on the load: the coupling residual
-    (mpsfem.coupled.interface_residual), the step-to-step noise of the fluid's load, has a
-    median below 0.15 of the load the beam carries over the last 0.3 s (measured: 0.082;
-    0.014 in a realisation whose surface stays below the wall's top, where nine steps of
-    ten stay below 0.041; here particles spill over the top in that window and the ninth
-    decile is 0.33). The added-mass estimate is of the order of the wall's own mass and more, and
+    (mpsfem.coupled.interface_residual), the step-to-step noise of the fluid's load, stays
+    below 0.1 of the load the beam carries in nine structure steps of ten over the last
+    0.3 s (measured: 0.035; 0.035-0.060 over the 6 runs). The added-mass estimate is of the order of the wall's own mass and more, and
     no particle is lost."""
     scene = load_scene(ONE_SIDED, ["time.end=2.0"])
     assert scene.coupling.scheme == "added_mass"
@@ -96,9 +93,9 @@ def test_one_sided_still_water_bends_the_wall_by_the_static_deflection():
     static = np.linalg.solve(stiffness[np.ix_(free, free)], np.mean(loads, axis=0)[free])
     static_tip_of_load = static[list(free).index(tip_dof)]
     assert np.mean(tips) == pytest.approx(static_tip_of_load, rel=0.01)
-    assert np.mean(loads, axis=0)[0::3].sum() == pytest.approx(np.mean(left_loads), rel=0.04)
-    assert static_tip_of_load == pytest.approx(static_tip(scene), rel=0.05)
-    assert np.median(residuals) < 0.15
+    assert np.mean(loads, axis=0)[0::3].sum() == pytest.approx(np.mean(left_loads), rel=0.03)
+    assert static_tip_of_load == pytest.approx(static_tip(scene), rel=0.04)
+    assert np.percentile(residuals, 90) < 0.1
     assert 1.0 < np.median(ratios) < 20.0
     assert runner.fluid.solver.particles.n_fluid == count
 

@@ -158,8 +158,8 @@ def test_asymmetry_and_surface_twins(cloud, ref):
     close(fx, tx)
     close(fy, ty)
     n = operators.number_density(x, y, *nb.small, RE_S)
-    # thresholds chosen so that all three branches occur in the jittered cloud
-    for lo, hi in [(S.SURFACE_N_LOW, S.SURFACE_N_HIGH), (0.5, 1.2)]:
+    # thresholds chosen so that all four branches occur in the jittered cloud
+    for lo, hi in [(S.SURFACE_N_LOW, S.SURFACE_N_HIGH), (0.5, 1.2), (0.5, 0.9)]:
         flag = surface.free_surface(x, y, kind, n, *nb.small, RE_S, ref["n0s"], ref["f0"], lo, hi)
         want = twin.free_surface(
             x, y, kind, n, RE_S, ref["n0s"], ref["f0"], lo, hi, S.SURFACE_F_RATIO
@@ -167,6 +167,9 @@ def test_asymmetry_and_surface_twins(cloud, ref):
         assert np.array_equal(flag, want)
     band = (n >= 0.5 * ref["n0s"]) & (n < 1.2 * ref["n0s"]) & (kind != S.DUMMY)
     assert band.sum() > 10
+    # the dense branch (n >= beta_high n0, fluid-only row, |F| > |F|^0) occurs (last flag)
+    dense = (n >= 0.9 * ref["n0s"]) & (kind == S.FLUID)
+    assert 0 < (flag[dense] == 1).sum() < dense.sum()
 
 
 def test_unknowns_numbering(cloud):

@@ -4,11 +4,20 @@ asymmetry of the neighbour arrangement.
 A fluid or wall particle i is on the free surface when
 
 * n_i < beta_low n0 (clearly depleted neighbourhood), or
-* beta_low n0 <= n_i < beta_high n0 and |<F>_i| > alpha |F|^0 (depleted and one-sided),
+* beta_low n0 <= n_i < beta_high n0 and |<F>_i| > alpha |F|^0 (depleted and one-sided), or
+* i is a fluid particle with no wall or dummy particle within re, n_i >= beta_high n0 and
+  |<F>_i| > |F|^0 (dense but more one-sided than a particle on a flat free surface),
 
 with the asymmetry vector <F>_i (``asymmetry``) and |F|^0 its value for a particle on the
-flat free surface of the initial lattice (``asymmetry_reference``). Particles with
-n_i >= beta_high n0 are interior. Dummy particles are never surface particles.
+flat free surface of the initial lattice (``asymmetry_reference``). Other particles are
+interior. Dummy particles are never surface particles.
+
+The third test catches a surface particle pressed against the row below it (a compressed
+free surface: n reaches beta_high n0 while all its neighbours lie on one side), which the
+number density alone would take for interior and load with the pressure of the fluid
+under it. It is kept off particles with a wall in reach: there the wall's particles fill
+the neighbourhood and the asymmetry measures the wall's geometry (a corner, a face's
+end), not a free surface.
 Surface particles take the Dirichlet condition p = 0 in the pressure Poisson equation.
 
 Thresholds (``mpsfem.fluid.settings``): alpha = SURFACE_F_RATIO = 0.9 (Zhang & Wan, the
@@ -31,6 +40,7 @@ from mpsfem.fluid.operators import w
 from mpsfem.fluid.settings import (
     DIM,
     DUMMY,
+    FLUID,
     KERNEL_A,
     KERNEL_B,
     SURFACE_F_RATIO,
@@ -127,8 +137,7 @@ def free_surface(
 
     ``n`` is the number density at radius ``re`` (the small radius), ``f0`` is
     ``asymmetry_reference(l0, re, n0)``; (start, end, j) is the small-radius neighbour
-    triple. The asymmetry vector is evaluated only for particles inside the band
-    beta_low n0 <= n_i < beta_high n0.
+    triple. The asymmetry vector is evaluated only for particles with n_i >= beta_low n0.
     """
     if not (0.0 < beta_low <= beta_high):
         raise ValueError(
@@ -153,12 +162,14 @@ def free_surface(
 
 @numba.njit(parallel=True, cache=True)
 def _free_surface(x, y, kind, n, start, end, j, re, n0, f0, beta_low, beta_high, alpha):
-    r"""Flag i when n_i < beta_low n0, or when beta_low n0 <= n_i < beta_high n0 and
-    |<F>_i| > alpha |F|^0 (see ``asymmetry``)."""
+    r"""Flag i when n_i < beta_low n0, when beta_low n0 <= n_i < beta_high n0 and
+    |<F>_i| > alpha |F|^0, or when i is fluid with no wall or dummy within re,
+    n_i >= beta_high n0 and |<F>_i| > |F|^0 (see the module)."""
     m = x.size
     flag = np.zeros(m, np.int8)
     c = DIM / n0
     limit2 = (alpha * f0) ** 2
+    dense2 = f0 * f0
     for i in numba.prange(m):
         if kind[i] == DUMMY:
             continue
@@ -169,4 +180,22 @@ def _free_surface(x, y, kind, n, start, end, j, re, n0, f0, beta_low, beta_high,
             sx, sy = _asymmetry_sum(x, y, i, start, end, j, re)
             if (c * sx) ** 2 + (c * sy) ** 2 > limit2:
                 flag[i] = 1
+        elif kind[i] == FLUID and _fluid_only(x, y, kind, i, start, end, j, re):
+            sx, sy = _asymmetry_sum(x, y, i, start, end, j, re)
+            if (c * sx) ** 2 + (c * sy) ** 2 > dense2:
+                flag[i] = 1
     return flag
+
+
+@numba.njit(cache=True, inline="always")
+def _fluid_only(x, y, kind, i, start, end, j, re):
+    """True when no wall or dummy particle lies within re of i (0 <= r_ij < re)."""
+    re2 = re * re
+    for q in range(start[i], end[i]):
+        k = j[q]
+        if kind[k] != FLUID:
+            dx = x[i] - x[k]
+            dy = y[i] - y[k]
+            if dx * dx + dy * dy < re2:
+                return False
+    return True
