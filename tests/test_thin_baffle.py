@@ -125,7 +125,7 @@ def tank_wall_error():
     """The largest relative error of the 0.5 s mean load on the tank's own walls (the
     left wall and the floor, wall layers under the water) against rho g (eta - y), in the
     floor scene's tank without its baffle: the accuracy of a wall in this solver at this
-    l0 (measured: left wall 7.0 %, floor 3.8 %)."""
+    l0 (measured: left wall 7.1 %, floor 3.2 %)."""
     scene = load_scene(SCENES / "still_floor.toml")
     runner = FluidRunner(scene)
     runner.start()
@@ -154,8 +154,8 @@ def test_still_water_keeps_its_particles_and_loads_both_faces_hydrostatically(na
     carries its hydrostatic load (0.5 s means) within 2 % or within the accuracy of the
     tank's own walls in the same solver at the same l0 (:func:`tank_wall_error`),
     whichever is larger: the faces are walls as good as the tank's (measured: floor
-    1.019 / 1.019, side 0.975 / 0.992, ceiling 0.955 / 1.067 against a tolerance of 0.070,
-    both ends 1.017 / dry). The last station of a free tip is left out: its wall particle
+    1.019 / 1.019, side 0.989 / 0.996, ceiling 0.936 / 1.041 against a tolerance of 0.071,
+    both ends 0.999 / dry). The last station of a free tip is left out: its wall particle
     has half of the water beyond the tip in its support only and carries the pressure of
     the corner. The dry underside of the container's floor carries no pressure."""
     bp, p, h, _, before, after = still_water(name)
@@ -176,11 +176,11 @@ def test_still_water_keeps_its_particles_and_loads_both_faces_hydrostatically(na
 def test_still_water_stays_still_away_from_a_free_tip(name):
     """The largest speed over the last 0.5 s of the 2 s of the fluid farther than 3 l0
     from a free tip stays below 10 % of sqrt(g h): no jet at a clamp or along a face
-    (the still tank without a baffle holds 2.9 % of it at this l0, the free-surface
-    particles' jitter; measured 1.4 / 4.4 / 7.2 / 5.5 % for floor, side, ceiling, both
+    (the still tank without a baffle holds 2.7 % of it at this l0, the free-surface
+    particles' jitter; measured 1.4 / 4.0 / 7.5 / 5.9 % for floor, side, ceiling, both
     ends). Within 3 l0 of a free tip the fluid is stiller than that at the floor tip (the
-    fastest particle of the whole tank 1.4 %), not at the side tip (10.3 %) nor at the
-    ceiling's (25.8 %): beyond the tip each fluid particle sees the face of its side of
+    fastest particle of the whole tank 1.4 %), not at the side tip (10.6 %) nor at the
+    ceiling's (26.1 %): beyond the tip each fluid particle sees the face of its side of
     the extended centre line, whose layers stand across that line for t < l0."""
     *_, (_, away), _, _ = still_water(name)
     assert away < 0.1 * np.sqrt(9.81 * 0.096)
