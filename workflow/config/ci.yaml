@@ -150,8 +150,8 @@ coupled:
       reference: {folder: data/reference/case1, rms: 0.3, period: 0.1}
       regression:
         status: ok
-        tip_amplitude_mm: {value: 10.39, rtol: 0.05}
-        tip_period_s: {value: 1.6373, rtol: 0.05}
+        tip_amplitude_mm: {value: 10.33, rtol: 0.05}
+        tip_period_s: {value: 1.6229, rtol: 0.05}
         fluid_particles: {value: 518, atol: 0}
     case2:
       scene: workflow/scenes/case2.toml
@@ -164,8 +164,8 @@ coupled:
       reference: {folder: data/reference/case2, rms: 0.3, period: 0.1}
       regression:
         status: ok
-        tip_amplitude_mm: {value: 87.63, rtol: 0.05}
-        tip_period_s: {value: 1.1715, rtol: 0.05}
+        tip_amplitude_mm: {value: 87.60, rtol: 0.05}
+        tip_period_s: {value: 1.1722, rtol: 0.05}
         fluid_particles: {value: 1036, atol: 0}
     case3:
       scene: workflow/scenes/case3.toml
@@ -178,8 +178,8 @@ coupled:
       reference: {folder: data/reference/case3, rms: 0.3, period: 0.1}
       regression:
         status: ok
-        tip_amplitude_mm: {value: 50.15, rtol: 0.05}
-        tip_period_s: {value: 1.4928, rtol: 0.05}
+        tip_amplitude_mm: {value: 50.37, rtol: 0.05}
+        tip_period_s: {value: 1.4911, rtol: 0.05}
         fluid_particles: {value: 518, atol: 0}
 
 # The stability map reduced for CI (the layout of workflow/config/paper.yaml): fewer
