@@ -198,13 +198,17 @@ def asymmetry(x, y, kind, re, n0):
 
 def free_surface(x, y, kind, n, re, n0, f0, beta_low, beta_high, alpha):
     """1 where n < beta_low n0, or beta_low n0 <= n < beta_high n0 and |F| > alpha f0,
-    or i is fluid with no wall/dummy j at r_ij < re, n >= beta_high n0 and |F| > f0."""
+    or i is fluid with no wall/dummy j at r_ij < re, n >= beta_high n0, |F| > f0 and no
+    j at r_ij < re within 45 degrees of F."""
     fx, fy = asymmetry(x, y, kind, re, n0)
     f2 = fx**2 + fy**2
-    _, _, r2 = pairs(x, y)
-    walled = ((r2 < re * re) & (kind != FLUID)[None, :]).any(axis=1)
+    dx, dy, r2 = pairs(x, y)
+    near = r2 < re * re
+    r = np.sqrt(np.where(near, r2, 0.0))
+    walled = (near & (kind != FLUID)[None, :]).any(axis=1)
+    ahead = near & (dx * fx[:, None] + dy * fy[:, None] > r * np.sqrt(0.5 * f2)[:, None])
     band = (n >= beta_low * n0) & (n < beta_high * n0)
-    dense = (n >= beta_high * n0) & (kind == FLUID) & ~walled
+    dense = (n >= beta_high * n0) & (kind == FLUID) & ~walled & ~ahead.any(axis=1)
     flag = (n < beta_low * n0) | (band & (f2 > (alpha * f0) ** 2)) | (dense & (f2 > f0**2))
     return np.where(kind == DUMMY, 0, flag).astype(np.int8)
 

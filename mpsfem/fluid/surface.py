@@ -5,8 +5,9 @@ A fluid or wall particle i is on the free surface when
 
 * n_i < beta_low n0 (clearly depleted neighbourhood), or
 * beta_low n0 <= n_i < beta_high n0 and |<F>_i| > alpha |F|^0 (depleted and one-sided), or
-* i is a fluid particle with no wall or dummy particle within re, n_i >= beta_high n0 and
-  |<F>_i| > |F|^0 (dense but more one-sided than a particle on a flat free surface),
+* i is a fluid particle with no wall or dummy particle within re, n_i >= beta_high n0,
+  |<F>_i| > |F|^0 (dense but more one-sided than a particle on a flat free surface) and no
+  neighbour within re lies within 45 degrees of the direction of <F>_i (open on that side),
 
 with the asymmetry vector <F>_i (``asymmetry``) and |F|^0 its value for a particle on the
 flat free surface of the initial lattice (``asymmetry_reference``). Other particles are
@@ -15,7 +16,10 @@ interior. Dummy particles are never surface particles.
 The third test catches a surface particle pressed against the row below it (a compressed
 free surface: n reaches beta_high n0 while all its neighbours lie on one side), which the
 number density alone would take for interior and load with the pressure of the fluid
-under it. It is kept off particles with a wall in reach: there the wall's particles fill
+under it. The open side keeps it off a particle inside the fluid whose neighbours are
+merely crowded on one side: flagged there, its p = 0 would draw the fluid in and hold
+the flag (measured: a surface particle carried down into still water kept it and sank
+to mid-depth). It is kept off particles with a wall in reach: there the wall's particles fill
 the neighbourhood and the asymmetry measures the wall's geometry (a corner, a face's
 end), not a free surface.
 Surface particles take the Dirichlet condition p = 0 in the pressure Poisson equation.
@@ -164,7 +168,7 @@ def free_surface(
 def _free_surface(x, y, kind, n, start, end, j, re, n0, f0, beta_low, beta_high, alpha):
     r"""Flag i when n_i < beta_low n0, when beta_low n0 <= n_i < beta_high n0 and
     |<F>_i| > alpha |F|^0, or when i is fluid with no wall or dummy within re,
-    n_i >= beta_high n0 and |<F>_i| > |F|^0 (see the module)."""
+    n_i >= beta_high n0, |<F>_i| > |F|^0 and open along <F>_i (see the module)."""
     m = x.size
     flag = np.zeros(m, np.int8)
     c = DIM / n0
@@ -182,9 +186,26 @@ def _free_surface(x, y, kind, n, start, end, j, re, n0, f0, beta_low, beta_high,
                 flag[i] = 1
         elif kind[i] == FLUID and _fluid_only(x, y, kind, i, start, end, j, re):
             sx, sy = _asymmetry_sum(x, y, i, start, end, j, re)
-            if (c * sx) ** 2 + (c * sy) ** 2 > dense2:
+            if (c * sx) ** 2 + (c * sy) ** 2 > dense2 and _open(x, y, i, start, end, j, re,
+                                                               sx, sy):
                 flag[i] = 1
     return flag
+
+
+@numba.njit(cache=True, inline="always")
+def _open(x, y, i, start, end, j, re, fx, fy):
+    """True when no neighbour j (0 < r_ij < re) lies within 45 degrees of the direction
+    (fx, fy) from i: (r_j - r_i) . f <= |r_j - r_i| |f| cos 45."""
+    re2 = re * re
+    limit = math.sqrt(0.5 * (fx * fx + fy * fy))
+    for q in range(start[i], end[i]):
+        k = j[q]
+        dx = x[k] - x[i]
+        dy = y[k] - y[i]
+        r2 = dx * dx + dy * dy
+        if r2 < re2 and r2 > 0.0 and dx * fx + dy * fy > math.sqrt(r2) * limit:
+            return False
+    return True
 
 
 @numba.njit(cache=True, inline="always")
