@@ -57,18 +57,18 @@ def test_one_sided_still_water_bends_the_wall_by_the_static_deflection():
     K y = F under the mean nodal fluid load F of the same window (measured: 0.9999 of it).
     That load is the one a rigid wall of this solver carries: its resultant within 3 % of
     the mean pressure resultant on the tank's left wall, which holds the same water
-    (measured: 1.026 of it; that wall carries 1.018 of rho g h^2 / 2). Against the closed
-    form the static deflection lies within 4 % (measured: 1.036). Both bands are the
+    (measured: 1.017 of it; that wall carries 1.018 of rho g h^2 / 2). Against the closed
+    form the static deflection lies within 4 % (measured: 1.032). Both bands are the
     spread of the particle method's answer from one realisation to the next, not the
     coupling's error: over 6 runs of this scene that differ only in round-off (PPE
-    tolerances 1e-9 to 1e-8) the face's resultant ranged over 1.000-1.026 of the left
-    wall's and the static deflection over 1.018-1.036 of the closed form. The wall stands
+    tolerances 1e-9 to 1e-8) the face's resultant ranged over 1.003-1.017 of the left
+    wall's and the static deflection over 1.018-1.032 of the closed form. The wall stands
     2 l0 above
     the water (the scene says why), so the closed form is that of h < L, not
     q0 L^4 / (30 E I). Settled, fluid and beam agree on the load: the coupling residual
     (mpsfem.coupled.interface_residual), the step-to-step noise of the fluid's load, stays
     below 0.1 of the load the beam carries in nine structure steps of ten over the last
-    0.3 s (measured: 0.035; 0.035-0.060 over the 6 runs). The added-mass estimate is of the order of the wall's own mass and more, and
+    0.3 s (measured: 0.040; 0.020-0.060 over the 6 runs). The added-mass estimate is of the order of the wall's own mass and more, and
     no particle is lost."""
     scene = load_scene(ONE_SIDED, ["time.end=2.0"])
     assert scene.coupling.scheme == "added_mass"

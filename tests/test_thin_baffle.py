@@ -154,7 +154,7 @@ def test_still_water_keeps_its_particles_and_loads_both_faces_hydrostatically(na
     carries its hydrostatic load (0.5 s means) within 2 % or within the accuracy of the
     tank's own walls in the same solver at the same l0 (:func:`tank_wall_error`),
     whichever is larger: the faces are walls as good as the tank's (measured: floor
-    1.019 / 1.019, side 0.989 / 0.996, ceiling 0.936 / 1.041 against a tolerance of 0.071,
+    1.019 / 1.019, side 0.989 / 0.996, ceiling 0.944 / 1.052 against a tolerance of 0.071,
     both ends 0.999 / dry). The last station of a free tip is left out: its wall particle
     has half of the water beyond the tip in its support only and carries the pressure of
     the corner. The dry underside of the container's floor carries no pressure."""
@@ -177,10 +177,10 @@ def test_still_water_stays_still_away_from_a_free_tip(name):
     """The largest speed over the last 0.5 s of the 2 s of the fluid farther than 3 l0
     from a free tip stays below 10 % of sqrt(g h): no jet at a clamp or along a face
     (the still tank without a baffle holds 2.7 % of it at this l0, the free-surface
-    particles' jitter; measured 1.4 / 4.0 / 7.5 / 5.9 % for floor, side, ceiling, both
+    particles' jitter; measured 1.4 / 4.0 / 7.4 / 5.9 % for floor, side, ceiling, both
     ends). Within 3 l0 of a free tip the fluid is stiller than that at the floor tip (the
     fastest particle of the whole tank 1.4 %), not at the side tip (10.6 %) nor at the
-    ceiling's (26.1 %): beyond the tip each fluid particle sees the face of its side of
+    ceiling's (25.7 %): beyond the tip each fluid particle sees the face of its side of
     the extended centre line, whose layers stand across that line for t < l0."""
     *_, (_, away), _, _ = still_water(name)
     assert away < 0.1 * np.sqrt(9.81 * 0.096)
