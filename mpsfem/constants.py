@@ -28,3 +28,16 @@ at l0 = 4 mm (3 s of roll) needs 0.8: with 0.5 a falling cluster of surface part
 within 0.55 l0 of a particle below it, whose pressure spike throws it at 4.4 m/s (Courant
 guard, t = 1.32 s); with 0.7 a surface particle settles in the notch between the two top
 particles of the baffle and is counted as crossing it (t = 0.23 s)."""
+
+# -- pressure solve ----------------------------------------------------------------------
+PPE_RTOL = 1e-6
+"""Default relative residual ||b - A p|| / ||b|| of the PPE solve, set from the error of
+the pressure, not from iteration counts. Measured on the fluid benchmark's PPE after 200
+steps (12,008 unknowns, warm start from the last pressure), the largest error of p
+against a solve to 1e-13, in units of rho g H: 7e-5 at rtol 1e-4 (4 iterations), 4e-6 at
+1e-5 (6), 9e-7 at 1e-6 (7), 1e-8 at 1e-8 (10), where the particle method's own pressures
+differ from hydrostatics by 0.7 % (the hydrostatic tank's bottom) to 7 % (the still
+tanks' walls at l0 = 8 mm). On Case 1 the tip's error against the finest cell of the
+paper's stability map (Courant panel) was 0.075, 0.058 and 0.061 at rtol 1e-8, 1e-5 and
+1e-3: within the spread of realisations. 1e-6 takes 6.5 iterations a step on the benchmark against 9.4 at 1e-8 (28-30
+against 34 ms a step, 2 threads)."""

@@ -30,7 +30,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from .constants import COLLISION_DISTANCE
+from .constants import COLLISION_DISTANCE, PPE_RTOL
 from .geometry import inside_polygon
 
 
@@ -511,7 +511,7 @@ def _fluid(table: Any) -> FluidSpec:
         gravity=_point(table, "gravity", where, default=(0.0, -9.81)),
         blocks=parsed,
         courant_max=_number(table, "courant_max", where, default=0.2, positive=True),
-        ppe_tol=_number(table, "ppe_tol", where, default=1e-8, positive=True),
+        ppe_tol=_number(table, "ppe_tol", where, default=PPE_RTOL, positive=True),
         collision=_collision(table, where),
         compressibility=_bool(table, "compressibility", where, False),
         clamp_negative_pressure=_bool(table, "clamp_negative_pressure", where, True),

@@ -55,20 +55,20 @@ def test_one_sided_still_water_bends_the_wall_by_the_static_deflection():
     the fluid puts on it: the mean tip over t = 1-2 s (the tip still moves by about 2 % of
     it, rms, with the pressure noise) within 1 % of the linear static solution
     K y = F under the mean nodal fluid load F of the same window (measured: 0.9999 of it).
-    That load is the one a rigid wall of this solver carries: its resultant within 3 % of
+    That load is the one a rigid wall of this solver carries: its resultant within 4 % of
     the mean pressure resultant on the tank's left wall, which holds the same water
-    (measured: 1.017 of it; that wall carries 1.018 of rho g h^2 / 2). Against the closed
-    form the static deflection lies within 4 % (measured: 1.032). Both bands are the
+    (measured: 1.003 of it; that wall carries 1.018 of rho g h^2 / 2). Against the closed
+    form the static deflection lies within 4 % (measured: 1.024). Both bands are the
     spread of the particle method's answer from one realisation to the next, not the
-    coupling's error: over 6 runs of this scene that differ only in round-off (PPE
-    tolerances 1e-9 to 1e-8) the face's resultant ranged over 1.003-1.017 of the left
-    wall's and the static deflection over 1.018-1.032 of the closed form. The wall stands
+    coupling's error: over 12 runs of this scene that differ only in the PPE tolerance
+    (1e-9 to 2e-6) the face's resultant ranged over 0.999-1.035 of the left wall's and the
+    static deflection over 1.018-1.035 of the closed form. The wall stands
     2 l0 above
     the water (the scene says why), so the closed form is that of h < L, not
     q0 L^4 / (30 E I). Settled, fluid and beam agree on the load: the coupling residual
     (mpsfem.coupled.interface_residual), the step-to-step noise of the fluid's load, stays
     below 0.1 of the load the beam carries in nine structure steps of ten over the last
-    0.3 s (measured: 0.040; 0.020-0.060 over the 6 runs). The added-mass estimate is of the order of the wall's own mass and more, and
+    0.3 s (measured: 0.039; 0.020-0.089 over the 12 runs). The added-mass estimate is of the order of the wall's own mass and more, and
     no particle is lost."""
     scene = load_scene(ONE_SIDED, ["time.end=2.0"])
     assert scene.coupling.scheme == "added_mass"
@@ -93,7 +93,7 @@ def test_one_sided_still_water_bends_the_wall_by_the_static_deflection():
     static = np.linalg.solve(stiffness[np.ix_(free, free)], np.mean(loads, axis=0)[free])
     static_tip_of_load = static[list(free).index(tip_dof)]
     assert np.mean(tips) == pytest.approx(static_tip_of_load, rel=0.01)
-    assert np.mean(loads, axis=0)[0::3].sum() == pytest.approx(np.mean(left_loads), rel=0.03)
+    assert np.mean(loads, axis=0)[0::3].sum() == pytest.approx(np.mean(left_loads), rel=0.04)
     assert static_tip_of_load == pytest.approx(static_tip(scene), rel=0.04)
     assert np.percentile(residuals, 90) < 0.1
     assert 1.0 < np.median(ratios) < 20.0

@@ -427,7 +427,7 @@ def test_hydrostatic_source_solve_positive(ppe, box, ref):
     p, it, res = pressure.solve(ppe["a"], pressure.rhs(src, part))
     pf = pressure.scatter(p, part, x.size)
     fluid = (kind == S.FLUID) & (ppe["flag"] == 0)
-    assert res <= 1e-8 and np.all(pf[fluid] > 0)
+    assert res <= S.PPE_RTOL and np.all(pf[fluid] > 0)
     col = fluid & (np.abs(x - x[fluid].min() - 10 * L0) < 0.5 * L0)
     order = np.argsort(y[col])
     assert np.all(np.diff(pf[col][order]) < 0)  # deeper is higher pressure
@@ -476,7 +476,7 @@ def test_ppe_solve_errors(ppe, box, ref):
         x, y, kind, row, particle, *nb.large, RE_L, ref["n0l"], ref["laml"], diag
     )
     _, it, res = pressure.solve(a1, np.ones(a1.shape[0]))
-    assert res <= 1e-8
+    assert res <= S.PPE_RTOL
 
 
 def test_linear_algebra_kernels(ppe):

@@ -42,7 +42,7 @@ folders under mpsfem/fluid.
 # The particle kinds and the default collision distance are shared with the scene layer,
 # which reads them without importing the fluid: they are defined in mpsfem.constants and
 # read here with the rest.
-from mpsfem.constants import COLLISION_DISTANCE, DUMMY, FLUID, WALL
+from mpsfem.constants import COLLISION_DISTANCE, DUMMY, FLUID, PPE_RTOL, WALL
 
 DIM = 2
 """Spatial dimension d of every operator (the code is 2D)."""
@@ -109,8 +109,6 @@ and stays exact while no particle has moved more than s/2 since the search (Alle
 Tildesley 2017, sec. 5.3); the measurements behind 0.1 are in mpsfem.fluid.solver."""
 
 # -- linear solver -----------------------------------------------------------------------
-PPE_RTOL = 1e-8
-"""Default relative residual ||b - A p|| / ||b|| of the PPE solve."""
 PPE_MAXITER = 5000
 """Default iteration cap of the PPE solve; reaching it is an error, not a warning."""
 MIC_OMEGA = 0.97

@@ -133,6 +133,9 @@ fluid:
 # against unintended change of the solver or the workflow, not a statement about the
 # physics. All three cases reach their end. Tolerances:
 # amplitude and period 5 %, particle count exact (the solver adds or removes none).
+# Case 1's amplitude at this level moves by up to 4 % from one realisation to the next
+# (runs that differ only in the PPE tolerance, 1e-9 to 1e-5: 10.03-10.81 mm), so a change
+# that alters the realisation can come near the band without changing the physics.
 coupled:
   tank: [0.609, 0.3445]
   k: 10
@@ -150,8 +153,8 @@ coupled:
       reference: {folder: data/reference/case1, rms: 0.3, period: 0.1}
       regression:
         status: ok
-        tip_amplitude_mm: {value: 10.33, rtol: 0.05}
-        tip_period_s: {value: 1.6229, rtol: 0.05}
+        tip_amplitude_mm: {value: 10.81, rtol: 0.05}
+        tip_period_s: {value: 1.6182, rtol: 0.05}
         fluid_particles: {value: 518, atol: 0}
     case2:
       scene: workflow/scenes/case2.toml
@@ -164,8 +167,8 @@ coupled:
       reference: {folder: data/reference/case2, rms: 0.3, period: 0.1}
       regression:
         status: ok
-        tip_amplitude_mm: {value: 87.60, rtol: 0.05}
-        tip_period_s: {value: 1.1722, rtol: 0.05}
+        tip_amplitude_mm: {value: 87.97, rtol: 0.05}
+        tip_period_s: {value: 1.1715, rtol: 0.05}
         fluid_particles: {value: 1036, atol: 0}
     case3:
       scene: workflow/scenes/case3.toml
@@ -178,8 +181,8 @@ coupled:
       reference: {folder: data/reference/case3, rms: 0.3, period: 0.1}
       regression:
         status: ok
-        tip_amplitude_mm: {value: 50.37, rtol: 0.05}
-        tip_period_s: {value: 1.4911, rtol: 0.05}
+        tip_amplitude_mm: {value: 49.72, rtol: 0.05}
+        tip_period_s: {value: 1.4903, rtol: 0.05}
         fluid_particles: {value: 518, atol: 0}
 
 # The stability map reduced for CI (the layout of workflow/config/paper.yaml): fewer

@@ -266,7 +266,7 @@ stability:
       reference: {y: added_mass}
     courant:
       x: {key: courant, label: "fluid Courant number $\\sqrt{2gh}\\,\\Delta t_f/l_0$", log: true, values: [0.05, 0.1, 0.2, 0.5]}
-      y: {key: fluid.ppe_tol, label: PPE tolerance, log: true, values: [1.0e-8, 1.0e-5, 1.0e-3]}
+      y: {key: fluid.ppe_tol, label: PPE tolerance, log: true, values: [1.0e-8, 1.0e-6, 1.0e-3]}
       reference: {x: 0.05, y: 1.0e-8}
     roll:
       x: {key: motion.amplitude_deg, label: "roll amplitude (deg)", values: [2.0, 4.0, 8.0, 12.0, 20.0]}
