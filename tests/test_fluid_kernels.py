@@ -374,6 +374,28 @@ def test_surface_flags_top_row_only(box, ref):
     assert flag[kind == S.WALL].any() and not flag[kind == S.DUMMY].any()
 
 
+@pytest.mark.parametrize("shift, flagged", [((0.0, -0.5), True), ((0.5, 0.0), False)],
+                         ids=["surface particle pressed down", "interior particle pushed aside"])
+def test_dense_particles_are_surface_only_where_open(block, ref, shift, flagged):
+    """Dense (n >= beta_high n0) and one-sided (|F| > |F|^0) in a fluid-only block: a
+    particle of the top row pressed half a spacing into the row below is a surface
+    particle (measured: n = 1.044 n0, |F| = 1.72 |F|^0, nothing above it); a particle in
+    the middle pushed half a spacing aside is not (n = 1.165 n0, |F| = 1.32 |F|^0, with
+    the fluid it was pushed towards within 45 degrees of F)."""
+    b = block
+    x, y, kind = b["x"].copy(), b["y"].copy(), b["kind"]
+    row = y.max() if flagged else y.min() + 20 * L0
+    i = int(np.flatnonzero(np.isclose(y, row) & np.isclose(x, x.min() + 20 * L0))[0])
+    x[i] += shift[0] * L0
+    y[i] += shift[1] * L0
+    nb = neighbours.build(x, y, kind, RE_L, RE_S)
+    n = operators.number_density(x, y, *nb.small, RE_S)
+    fx, fy = surface.asymmetry(x, y, *nb.small, RE_S, ref["n0s"])
+    assert n[i] >= S.SURFACE_N_HIGH * ref["n0s"] and np.hypot(fx[i], fy[i]) > ref["f0"]
+    flag = surface.free_surface(x, y, kind, n, *nb.small, RE_S, ref["n0s"], ref["f0"])
+    assert flag[i] == flagged
+
+
 def test_asymmetry_of_flat_surface_equals_reference(block, ref):
     b = block
     fx, fy = surface.asymmetry(b["x"], b["y"], *b["nb"].small, RE_S, ref["n0s"])
