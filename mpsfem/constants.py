@@ -37,7 +37,7 @@ steps (12,008 unknowns, warm start from the last pressure), the largest error of
 against a solve to 1e-13, in units of rho g H: 7e-5 at rtol 1e-4 (4 iterations), 4e-6 at
 1e-5 (6), 9e-7 at 1e-6 (7), 1e-8 at 1e-8 (10), where the particle method's own pressures
 differ from hydrostatics by 0.7 % (the hydrostatic tank's bottom) to 7 % (the still
-tanks' walls at l0 = 8 mm). On Case 1 the tip's error against the finest cell of the
-paper's stability map (Courant panel) was 0.075, 0.058 and 0.061 at rtol 1e-8, 1e-5 and
-1e-3: within the spread of realisations. 1e-6 takes 6.5 iterations a step on the benchmark against 9.4 at 1e-8 (28-30
-against 34 ms a step, 2 threads)."""
+tanks' walls at l0 = 8 mm). On Case 1 (Courant number 0.1) the tip's error against the
+finest cell of the paper's stability map (Courant panel) is 0.075, 0.075 and 0.061 at
+rtol 1e-8, 1e-6 and 1e-3: within the spread of realisations. 1e-6 takes 6.5 iterations a
+step on the benchmark against 9.4 at 1e-8 (28-30 against 34 ms a step, 2 threads)."""
