@@ -62,14 +62,13 @@ def test_one_sided_still_water_bends_the_wall_by_the_static_deflection():
     spread of the particle method's answer from one realisation to the next, not the
     coupling's error: over 12 runs of this scene that differ only in the PPE tolerance
     (1e-9 to 2e-6) the face's resultant ranged over 0.999-1.035 of the left wall's and the
-    static deflection over 1.018-1.035 of the closed form. The wall stands
-    2 l0 above
-    the water (the scene says why), so the closed form is that of h < L, not
+    static deflection over 1.018-1.035 of the closed form. The wall stands 2 l0 above the
+    water (the scene says why), so the closed form is that of h < L, not
     q0 L^4 / (30 E I). Settled, fluid and beam agree on the load: the coupling residual
     (mpsfem.coupled.interface_residual), the step-to-step noise of the fluid's load, stays
     below 0.1 of the load the beam carries in nine structure steps of ten over the last
-    0.3 s (measured: 0.039; 0.020-0.089 over the 12 runs). The added-mass estimate is of the order of the wall's own mass and more, and
-    no particle is lost."""
+    0.3 s (measured: 0.039; 0.020-0.089 over the 12 runs). The added-mass estimate is of
+    the order of the wall's own mass and more, and no particle is lost."""
     scene = load_scene(ONE_SIDED, ["time.end=2.0"])
     assert scene.coupling.scheme == "added_mass"
     runner = CoupledRunner(scene)
@@ -259,10 +258,10 @@ def test_case1_baffle_wet_on_one_face_rings_at_the_wet_frequency_of_potential_fl
     the beam's dry modes in the same tank, p = 0 at the surface (mpsfem.wet_modes; modal
     added-mass ratio 3.1; omega_1^2 L / g = 117, so the surface condition holds), far from
     the dry frequency (2.0 times the wet one). Measured: 23.01 Hz against 22.49 Hz
-    (+2.3 %), the same with 1 and 2 numba threads and at PPE tolerances 1e-8 and 2e-9. The
-    implicit scheme (no lag) at dt_s = 2 ms: the default added-mass scheme on this
-    undamped baffle loses it (the Courant guard stops it at t = 0.23 s: its estimate's
-    excess on the short modes, mpsfem.coupled)."""
+    (+2.3 %), the same with 1 and 2 numba threads (at PPE tolerance 1e-8) and at
+    tolerances 1e-6, 1e-8 and 2e-9. The implicit scheme (no lag) at dt_s = 2 ms: the
+    default added-mass scheme on this undamped baffle loses it (the Courant guard stops
+    it at t = 0.23 s: its estimate's excess on the short modes, mpsfem.coupled)."""
     from mpsfem.wet_modes import WetCantilever
 
     scene = load_scene(CASE1, ONE_FACE_CASE1)

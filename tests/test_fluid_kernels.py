@@ -167,7 +167,8 @@ def test_asymmetry_and_surface_twins(cloud, ref):
         assert np.array_equal(flag, want)
     band = (n >= 0.5 * ref["n0s"]) & (n < 1.2 * ref["n0s"]) & (kind != S.DUMMY)
     assert band.sum() > 10
-    # the dense branch (n >= beta_high n0, fluid-only row, |F| > |F|^0) occurs (last flag)
+    # the dense branch (n >= beta_high n0, fluid-only row, |F| > |F|^0) occurs
+    flag = surface.free_surface(x, y, kind, n, *nb.small, RE_S, ref["n0s"], ref["f0"], 0.5, 0.9)
     dense = (n >= 0.9 * ref["n0s"]) & (kind == S.FLUID)
     assert 0 < (flag[dense] == 1).sum() < dense.sum()
 

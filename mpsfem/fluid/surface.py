@@ -184,10 +184,11 @@ def _free_surface(x, y, kind, n, start, end, j, re, n0, f0, beta_low, beta_high,
             sx, sy = _asymmetry_sum(x, y, i, start, end, j, re)
             if (c * sx) ** 2 + (c * sy) ** 2 > limit2:
                 flag[i] = 1
-        elif kind[i] == FLUID and _fluid_only(x, y, kind, i, start, end, j, re):
+        elif kind[i] == FLUID:  # |F| > |F|^0 is rare among dense particles: tested first
             sx, sy = _asymmetry_sum(x, y, i, start, end, j, re)
-            if (c * sx) ** 2 + (c * sy) ** 2 > dense2 and _open(x, y, i, start, end, j, re,
-                                                               sx, sy):
+            if ((c * sx) ** 2 + (c * sy) ** 2 > dense2
+                    and _fluid_only(x, y, kind, i, start, end, j, re)
+                    and _open(x, y, i, start, end, j, re, sx, sy)):
                 flag[i] = 1
     return flag
 
