@@ -213,14 +213,21 @@ def free_surface(x, y, kind, n, re, n0, f0, beta_low, beta_high, alpha):
     return np.where(kind == DUMMY, 0, flag).astype(np.int8)
 
 
-def ppe_matrix(x, y, kind, surface, re, n0, lam, diagonal=0.0):
+def ppe_matrix(x, y, kind, surface, re, n0, lam, diagonal=0.0, near=None):
     """Dense A over the unknowns (non-dummy, non-surface, ascending index):
-    a_ii = c sum_{non-dummy j} w_ij + diagonal, a_ij = -c w_ij, c = 2d/(n0 lambda)."""
-    _, _, _, wij = _field_weights(x, y, kind, re, False)
+    a_ii = c sum_{non-dummy j} w_ij + diagonal, a_ij = -c w_ij, c = 2d/(n0 lambda).
+    With ``near`` (a radius): its near part instead, the couplings between unknowns at
+    r_ij >= near set to 0 and their weight taken off the diagonal."""
+    _, _, r2, wij = _field_weights(x, y, kind, re, False)
     c = 2 * DIM / (n0 * lam)
     unknown = np.flatnonzero((kind != DUMMY) & (surface == 0))
     a = -c * wij[np.ix_(unknown, unknown)]
-    a[np.diag_indices_from(a)] = c * wij[unknown].sum(axis=1) + diagonal
+    diag = c * wij[unknown].sum(axis=1) + diagonal
+    if near is not None:
+        far = r2[np.ix_(unknown, unknown)] >= near * near
+        diag -= np.where(far, -a, 0.0).sum(axis=1)
+        a[far] = 0.0
+    a[np.diag_indices_from(a)] = diag
     return a, unknown
 
 

@@ -205,6 +205,27 @@ def test_ppe_matrix_twin_and_symmetry(cloud, ref):
         assert np.array_equal(dense, dense.T)  # symmetric to the last bit
 
 
+def test_ppe_near_part_twin_row_sums_and_bound(cloud, ref):
+    """The near part A_s the multigrid is built on: the twin's (couplings at r >= AMG_NEAR
+    re dropped, their weight off the diagonal), symmetric to the last bit, with the row
+    sums of A, fewer couplings, and A - A_s positive semi-definite (A_s <= A)."""
+    x, y, kind, nb = cloud["x"], cloud["y"], cloud["kind"], cloud["nb"]
+    n = operators.number_density(x, y, *nb.small, RE_S)
+    flag = surface.free_surface(x, y, kind, n, *nb.small, RE_S, ref["n0s"], ref["f0"])
+    row, particle = pressure.unknowns(kind, flag)
+    a = pressure.assemble(x, y, kind, row, particle, *nb.large, RE_L, ref["n0l"], ref["laml"])
+    full = a.to_scipy().toarray()
+    near = a.near.to_scipy().toarray()
+    want, _ = twin.ppe_matrix(x, y, kind, flag, RE_L, ref["n0l"], ref["laml"],
+                              near=S.AMG_NEAR * RE_L)
+    close(near, want)
+    assert np.array_equal(near, near.T)
+    close(near.sum(axis=1), full.sum(axis=1), 1e-12 * np.abs(full).max())
+    assert 0 < a.near.indptr[-1] < 0.7 * a.indptr[-1]
+    gap = np.linalg.eigvalsh(full - near)
+    assert gap.min() > -1e-12 * np.abs(full).max() and gap.max() > 0.0
+
+
 # -- thread independence ----------------------------------------------------------------
 
 

@@ -122,6 +122,11 @@ PPE_PRECONDITIONER = "amg"
 AMG_CELL = 0.5
 """Side of the first-level aggregation cells as a fraction of the Laplacian radius
 (0.5 x 4.0 l0 = 2 l0: about 4 particles per aggregate)."""
+AMG_NEAR = 0.625
+"""Radius of the couplings kept in the matrix the multigrid is built on, as a fraction of
+the Laplacian radius (0.625 x 4.0 l0 = 2.5 l0: the lattice's rings up to sqrt(5) l0, 20
+of its 48 neighbours; the farther ones lumped onto the diagonal,
+mpsfem.fluid.pressure.assembly.assemble); 1 builds it on the PPE matrix itself."""
 AMG_OMEGA = 1.5
 """Over-correction of the piecewise-constant coarse correction (Notay 2010, Electron.
 Trans. Numer. Anal. 37, 123; Braess 1995): measured best near 1.5 for this PPE."""

@@ -34,7 +34,7 @@ import numpy as np
 
 from mpsfem.fluid.operators import w
 from mpsfem.fluid.pressure.sparse import CSR
-from mpsfem.fluid.settings import AMG_CELL, COMPRESSIBILITY, DIM, DUMMY, GAMMA_MIXED_SOURCE
+from mpsfem.fluid.settings import AMG_CELL, AMG_NEAR, COMPRESSIBILITY, DIM, DUMMY, GAMMA_MIXED_SOURCE
 
 
 def mixed_source(div, n, n0, rho, dt, gamma=GAMMA_MIXED_SOURCE):
@@ -100,28 +100,49 @@ def _unknowns(kind, surface, order):
 
 
 def assemble(x, y, kind, row, particle, start, end, j, re, n0, lam, diagonal=0.0):
-    r"""Assemble A = -(Laplacian) + diagonal I over the unknowns (see the module).
+    r"""Assemble A = -(Laplacian) + diagonal I over the unknowns (see the module), and the
+    near part A_s that the multigrid preconditioner is built on.
 
     (start, end, j) is the large-radius neighbour triple, re the Laplacian radius with
     its n0 and lambda, ``row``/``particle`` from ``unknowns``, ``diagonal`` the
     compressibility term (``compressibility_diagonal``) or 0. Each row holds its diagonal
-    first, then the neighbours in neighbour-list order. Returns a CSR that also carries
-    the positions of the unknowns and the aggregation cell side AMG_CELL re.
+    first, then the neighbours in neighbour-list order.
+
+    A_s keeps the couplings of A between unknowns closer than r_s = AMG_NEAR re and moves
+    every farther one onto the diagonal, so that its rows sum as those of A:
+
+    .. math:: (A_s)_{ij} = a_{ij}\,[r_{ij} < r_s], \qquad
+              (A_s)_{ii} = a_{ii} - \sum_{j \ne i,\ r_{ij} \ge r_s} |a_{ij}|.
+
+    Then :math:`A - A_s = \sum_{\text{dropped pairs}} |a_{ij}|\,(e_i - e_j)(e_i - e_j)^T`
+    is positive semi-definite: A_s is a weighted graph Laplacian on fewer edges with the
+    same free-surface terms, an M-matrix no larger than A, equal to it on the constant
+    (the smooth error the coarse levels remove). Building the multigrid on such a sparser
+    operator with the row sums kept is the lumping of weak couplings of Falgout &
+    Schroder (2014, SIAM J. Sci. Comput. 36, C309); the conjugate gradients still solve
+    with A itself. Returns a CSR that carries the positions of the unknowns, the
+    aggregation cell side AMG_CELL re and A_s (``CSR.near``; None when r_s >= re).
     """
-    indptr, indices, data = _assemble(
-        x, y, kind, row, particle, start, end, j, float(re), float(n0), float(lam), float(diagonal)
+    r_near = min(AMG_NEAR, 1.0) * re
+    indptr, indices, data, nptr, nind, ndat = _assemble(
+        x, y, kind, row, particle, start, end, j, float(re), float(n0), float(lam),
+        float(diagonal), float(r_near)
     )
+    near = CSR(nptr, nind, ndat) if AMG_NEAR < 1.0 else None
     return CSR(
-        indptr, indices, data, x=np.asarray(x)[particle], y=np.asarray(y)[particle], h=AMG_CELL * re
+        indptr, indices, data, x=np.asarray(x)[particle], y=np.asarray(y)[particle],
+        h=AMG_CELL * re, near=near
     )
 
 
 @numba.njit(parallel=True, cache=True)
-def _assemble(x, y, kind, row, particle, start, end, j, re, n0, lam, diagonal):
-    """One distance pass: row r is written into a slot of the length of its neighbour
-    row (+1 for the diagonal), then a parallel copy compacts the slots."""
+def _assemble(x, y, kind, row, particle, start, end, j, re, n0, lam, diagonal, r_near):
+    """One distance pass writes row r of A into a slot of the length of its neighbour row
+    (+1 for the diagonal), each coupling marked near (r < r_near) or not, with the sum
+    of the far ones; then parallel copies compact the slots into A and A_s."""
     m = particle.size
     re2 = re * re
+    near2 = r_near * r_near
     c = 2.0 * DIM / (n0 * lam)
     slot = np.zeros(m + 1, np.int64)
     for r in range(m):
@@ -129,12 +150,17 @@ def _assemble(x, y, kind, row, particle, start, end, j, re, n0, lam, diagonal):
         slot[r + 1] = slot[r] + end[i] - start[i] + 1
     bind = np.empty(slot[m], np.int32)
     bdat = np.empty(slot[m], np.float64)
+    near = np.empty(slot[m], np.bool_)
     count = np.zeros(m, np.int64)
+    ncount = np.zeros(m, np.int64)
+    far = np.zeros(m)
     for r in numba.prange(m):
         i = particle[r]
         a = slot[r]
         q0 = a + 1
         diag = 0.0
+        far_sum = 0.0
+        n_near = 1
         for q in range(start[i], end[i]):
             k = j[q]
             if kind[k] == DUMMY:
@@ -148,22 +174,45 @@ def _assemble(x, y, kind, row, particle, start, end, j, re, n0, lam, diagonal):
                 if row[k] >= 0:
                     bind[q0] = row[k]
                     bdat[q0] = -wij
+                    is_near = r2 < near2
+                    near[q0] = is_near
+                    n_near += is_near
+                    far_sum += 0.0 if is_near else wij
                     q0 += 1
         bind[a] = r
         bdat[a] = diag + diagonal
+        near[a] = True
         count[r] = q0 - a
-    indptr = np.zeros(m + 1, np.int64)
-    for r in range(m):
-        indptr[r + 1] = indptr[r] + count[r]
+        ncount[r] = n_near
+        far[r] = far_sum
+    indptr = _offsets(count)
     indices = np.empty(indptr[m], np.int32)
     data = np.empty(indptr[m], np.float64)
+    nptr = _offsets(ncount)
+    nind = np.empty(nptr[m], np.int32)
+    ndat = np.empty(nptr[m], np.float64)
     for r in numba.prange(m):
         a = slot[r]
         o = indptr[r]
+        no = nptr[r]
         for t in range(count[r]):
             indices[o + t] = bind[a + t]
             data[o + t] = bdat[a + t]
-    return indptr, indices, data
+            if near[a + t]:
+                nind[no] = bind[a + t]
+                ndat[no] = bdat[a + t]
+                no += 1
+        ndat[nptr[r]] -= far[r]  # the diagonal, first in the row
+    return indptr, indices, data, nptr, nind, ndat
+
+
+@numba.njit(cache=True)
+def _offsets(count):
+    """Row offsets of rows of ``count`` entries."""
+    indptr = np.zeros(count.size + 1, np.int64)
+    for r in range(count.size):
+        indptr[r + 1] = indptr[r] + count[r]
+    return indptr
 
 
 def rhs(source, particle):

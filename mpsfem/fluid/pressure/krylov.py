@@ -1,19 +1,22 @@
 """Preconditioned conjugate-gradient solve of the PPE, in numba.
 
 The solve is conjugate gradients, warm-started from an initial guess, to a relative
-residual ||b - A p|| / ||b|| <= rtol (default 1e-8), preconditioned by one of
+residual ||b - A p|| / ||b|| <= rtol (default settings.PPE_RTOL), preconditioned by one of
 
 * ``amg`` (default): a V-cycle of aggregation multigrid
-  (``preconditioners.amg_setup``, ``preconditioners.vcycle``);
+  (``preconditioners.amg_setup``, ``preconditioners.vcycle``), built on the near part of
+  the matrix (``CSR.near``, see ``Multigrid``);
 * ``mic0`` / ``ic0``: (modified) incomplete Cholesky with no fill
   (``preconditioners.mic0``; omega = settings.MIC_OMEGA);
 * ``jacobi``: the diagonal.
 
-Measured on the dam-break tank at l0 = 2 mm (14,892 particles, 12,005 unknowns,
-536,567 non-zeros; unknowns in cell order; rtol 1e-8 from p = 0; 2 threads, best of 20
-on the shared 2-core machine): amg 12 iterations ~30 ms; mic0 29 it ~52 ms; ic0 50 it
-~97 ms; jacobi 192 it ~88 ms; scipy spsolve (SuperLU) ~1070 ms; scipy cg + Jacobi
-~90-160 ms. All agree with spsolve to 1e-10 relative.
+Measured on the benchmark's dam break (``mpsfem bench fluid``) after 200 steps (15,880
+particles, 12,008 unknowns, 548,280 non-zeros, 247,004 in the near part; unknowns in
+cell order), a manufactured right-hand side solved to rtol 1e-8 from p = 0, 2 threads,
+median of 15 on the loaded 2-core machine, two runs: amg 10 iterations 15-25 ms (24-42
+ms with the hierarchy built on the matrix itself, also 10 iterations); mic0 25 it
+53-58 ms; jacobi 162 it 66-115 ms; scipy spsolve (SuperLU) ~1300 ms. amg to 1e-10 agrees
+with spsolve to 1.4e-9 relative.
 """
 
 import numba
@@ -118,12 +121,22 @@ class Multigrid:
     successive steps.
 
     The hierarchy (aggregates on square cells, Galerkin coarse matrices, dense factor of
-    the coarsest, ``amg_setup``) is built on one matrix. A later matrix, over other
+    the coarsest, ``amg_setup``) is built on one matrix: the PPE matrix's near part A_s
+    where it carries one (``CSR.near``, ``assemble``), a symmetric M-matrix with the row
+    sums of A and under half its couplings, positive definite where every group of
+    unknowns its couplings join touches the free surface (as A is for its own, wider
+    couplings; a group cut off from the surface within 2.5 l0 stops the solve with the
+    set-up's error below). The V-cycle then
+    approximates A_s^{-1}, and since A_s <= A with equal row sums, A_s^{-1} is a good
+    preconditioner of A (the conjugate gradients iterate with A; measured on the
+    benchmark's PPE, 12,008 unknowns: 7 iterations to 1e-6 from the warm start either
+    way, the V-cycle 1.3 ms on A_s against 2.9-3.9 ms on A, one thread). A later matrix, over other
     unknowns at other positions, reuses its coarse levels: it is smoothed with its own
     matrix, and each of its unknowns joins the first-level aggregate of the cell its
     position lies in (``map_to_cells``; none in a cell that held no unknown). With
     symmetric Gauss-Seidel smoothing around any symmetric positive definite coarse
-    correction, the V-cycle B is symmetric positive definite,
+    correction, the V-cycle B of the matrix it smooths (A below; A_s where there is one)
+    is symmetric positive definite,
 
     .. math:: B = M^{-T} + M^{-1} - M^{-T} A M^{-1}
               + (I - M^{-T} A)\, \omega P A_c^{-1} P^T (I - A M^{-1}),
@@ -151,9 +164,10 @@ class Multigrid:
             )
         if self.levels is None or not len(self.levels[4]) or self.extra > self.rebuild_iterations:
             return self.build(A)  # (a hierarchy of one level is the dense factor of its A)
+        M = _base(A)
         ptrs, inds, dats, invd, aggs, low = self.levels
-        ptrs[0], inds[0], dats[0] = A.indptr, A.indices, A.data
-        invd[0] = 1.0 / diagonal(A.indptr, A.indices, A.data)
+        ptrs[0], inds[0], dats[0] = M.indptr, M.indices, M.data
+        invd[0] = 1.0 / diagonal(M.indptr, M.indices, M.data)
         aggs[0] = map_to_cells(A.x, A.y, *self.cells)
         self.fresh = False
         return self.levels + (self.omega,)
@@ -161,7 +175,8 @@ class Multigrid:
     def build(self, A):
         """A new hierarchy on A."""
         m = A.shape[0]
-        levels = amg_setup(A.indptr, A.indices, A.data, A.x, A.y, float(A.h), AMG_MAX_COARSE)
+        M = _base(A)
+        levels = amg_setup(M.indptr, M.indices, M.data, A.x, A.y, float(A.h), AMG_MAX_COARSE)
         if levels[5].shape[0] and levels[5][0, 0] < 0:
             self.levels = None
             raise PressureSolveError(
@@ -179,6 +194,11 @@ class Multigrid:
         """Count a solve's iterations against the fewest of any solve on the hierarchy."""
         self.least = min(self.least, iterations)
         self.extra += iterations - self.least
+
+
+def _base(A):
+    """The matrix the hierarchy is built on: A's near part where it has one."""
+    return A if A.near is None else A.near
 
 
 PRECONDITIONERS = ("amg", "mic0", "ic0", "jacobi")

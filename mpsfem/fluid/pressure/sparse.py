@@ -15,7 +15,8 @@ import numpy as np
 class CSR:
     """A square sparse matrix in compressed sparse rows (row r is
     indices/data[indptr[r]:indptr[r + 1]]); for the PPE also the positions (x, y) of the
-    unknowns and the aggregation cell side h of the multigrid preconditioner."""
+    unknowns, the aggregation cell side h of the multigrid preconditioner and the
+    sparser matrix ``near`` it is built on (``assemble``; None: this matrix itself)."""
 
     indptr: np.ndarray
     indices: np.ndarray
@@ -23,6 +24,7 @@ class CSR:
     x: np.ndarray = None
     y: np.ndarray = None
     h: float = None
+    near: "CSR" = None
 
     @property
     def shape(self):
