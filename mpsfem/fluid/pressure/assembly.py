@@ -34,7 +34,8 @@ import numpy as np
 
 from mpsfem.fluid.operators import w
 from mpsfem.fluid.pressure.sparse import CSR
-from mpsfem.fluid.settings import AMG_CELL, AMG_NEAR, COMPRESSIBILITY, DIM, DUMMY, GAMMA_MIXED_SOURCE
+from mpsfem.fluid.settings import (AMG_CELL, AMG_NEAR, COMPRESSIBILITY, DIM, DUMMY,
+                                   GAMMA_MIXED_SOURCE)
 
 
 def mixed_source(div, n, n0, rho, dt, gamma=GAMMA_MIXED_SOURCE):
