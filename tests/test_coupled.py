@@ -179,6 +179,21 @@ def damped_fit(t, x, guess):
     return p[4], p[0], lambda t: model(t, *p)
 
 
+def ring_against_reference(t, tip, reference, static):
+    """The tip history ``tip(t)`` of a baffle started from rest, undeflected, under a load
+    whose static deflection is ``static(y)`` (vectorised), set against the linear
+    reference ``reference`` (a mpsfem.wet_modes.WetCantilever), whose step response is
+    its release from ``static`` at rest, measured from that static shape. Returns the
+    fitted frequency and mean (:func:`damped_fit`), the times of the first peak of the
+    fitted curve and of the reference's step response, and the ratio of their heights."""
+    frequency, mean, fit = damped_fit(t, tip, reference.f[0])
+    window = np.linspace(0.0, 0.75 / reference.f[0], 3001)
+    step_response = static(reference.L) - reference.tip_history(window, static)
+    fitted = fit(window)
+    return (frequency, mean, window[np.argmax(fitted)], window[np.argmax(step_response)],
+            fitted.max() / step_response.max())
+
+
 WET_POINTS = [
     # scheme, k, wall density (kg/m^3)
     ("added_mass", 10, 7613.6),
@@ -224,30 +239,75 @@ def test_submerged_baffle_vibrates_at_the_wet_frequency_of_potential_flow(tmp_pa
     def static(y):  # the deflection under the tip load P = 12.5 N/m: P y^2 (3 L - y) / (6 E I)
         return 12.5 * y**2 * (3 * length - y) / (6 * s.E * s.I)
 
-    frequency, mean, fit = damped_fit(t, tip, reference.f[0])
+    frequency, mean, peak, reference_peak, height = ring_against_reference(t, tip, reference,
+                                                                           static)
     assert mean == pytest.approx(static(length), rel=0.03)
     assert frequency == pytest.approx(reference.f[0], rel=0.03)
-    window = np.linspace(0.0, 0.75 / reference.f[0], 3001)
-    step_response = static(length) - reference.tip_history(window, static)
-    fitted = fit(window)
-    assert (window[np.argmax(fitted)]
-            == pytest.approx(window[np.argmax(step_response)], rel=0.05))
-    assert fitted.max() > 0.85 * step_response.max()
+    assert peak == pytest.approx(reference_peak, rel=0.05)
+    assert height > 0.85
     assert reference.f_dry[0] > 1.3 * reference.f[0]
 
 
-ONE_FACE_CASE1 = [
-    'motion={kind="none"}', "output.snapshots=[]", "time.end=0.4", "output.every=4e-4",
-    "fluid.l0=0.0041", "fluid.dt=4e-4", "fluid.rho=1000.0", "fluid.nu=1e-6",
-    "fluid.blocks=[{min=[0.0032,0.0],max=[0.3025,0.0574]}]",
-    'coupling.scheme="implicit"', "coupling.k=5", "structure.dt=2e-3",
-    'structure.formulation="linear"', "structure.E=6e7", "structure.a1=0.0",
+STILL_WATER = [
+    'motion={kind="none"}', "output.snapshots=[]", "fluid.rho=1000.0", "fluid.nu=1e-6",
+    'coupling.scheme="implicit"', 'structure.formulation="linear"', "structure.a1=0.0",
     "structure.a2=0.0"]
-"""Case 1's tank at rest with water (rho 1000 kg/m^3, nu 1e-6 m^2/s: the potential-flow
-reference has no viscosity; the oil's Stokes layer, sqrt(2 nu / omega) = 1.7 mm, damps the
-ring) on the baffle's left face only, 73 spacings of l0 = 4.1 mm up to the face; the
-baffle ten times stiffer than the case's (the hydrostatic load bends its tip by 0.6 mm),
-linear, undamped."""
+"""A case's tank at rest with water (rho 1000 kg/m^3, nu 1e-6 m^2/s: the potential-flow
+reference has no viscosity), the implicit coupling, the baffle linear and undamped."""
+
+ONE_FACE_CASE1 = STILL_WATER + [
+    "time.end=0.4", "output.every=4e-4", "fluid.l0=0.0041", "fluid.dt=4e-4",
+    "fluid.blocks=[{min=[0.0032,0.0],max=[0.3025,0.0574]}]", "coupling.k=5",
+    "structure.dt=2e-3", "structure.E=6e7"]
+"""Case 1's tank at rest with water (:data:`STILL_WATER`; the oil's Stokes layer,
+sqrt(2 nu / omega) = 1.7 mm, would damp the ring) on the baffle's left face only, 73
+spacings of l0 = 4.1 mm up to the face; the baffle ten times stiffer than the case's (the
+hydrostatic load bends its tip by 0.6 mm)."""
+
+
+def ring_in_still_water(tmp_path, path, overrides, sides, load=None, ratio=None):
+    r"""Run the scene ``path`` with ``overrides`` (a tank at rest, its fluid blocks reaching
+    the baffle's tip, h = L, on ``sides``), the baffle starting at rest, undeflected, under
+    a step load: with ``load`` None the hydrostatic load of its one wet face, released at
+    t = 0 (:math:`q = \rho g (h - y)`, static deflection
+    :math:`q_0 y^2 (10 L^3 - 10 L^2 y + 5 L y^2 - y^3) / (120 L E I)`); with ``load`` q
+    (N/m per metre of depth) a uniform load q along the baffle, switched on at t = 0
+    (:math:`q y^2 (6 L^2 - 4 L y + y^2) / (24 E I)`). Returns the reference
+    (:class:`mpsfem.wet_modes.WetCantilever` of the same tank, fluid and beam), the static
+    tip deflection and :func:`ring_against_reference` of the tip history. With ``ratio``
+    the baffle's density is the one that gives m_a/m_s = ratio in the reference
+    (:func:`mpsfem.wet_modes.density_for_mass_ratio`)."""
+    from mpsfem.wet_modes import WetCantilever, density_for_mass_ratio
+
+    if load is not None:
+        overrides = overrides + [
+            f'structure.loads=[{{kind="distributed",magnitude={load},direction=[1.0,0.0],'
+            'history={kind="constant"}}]']
+    scene = load_scene(path, overrides)
+    s = scene.structure
+    length = s.tip[1] - s.root[1]
+    depth = max(block.max[1] for block in scene.fluid.blocks)
+    assert depth == pytest.approx(length)
+    tank = (max(x for wall in scene.walls for x, _ in wall.points), depth, s.root[0], length,
+            s.thickness)
+    if ratio is not None:
+        rho_s = density_for_mass_ratio(ratio, *tank, scene.fluid.rho, sides)
+        scene = load_scene(path, overrides + [f"structure.rho={rho_s}"])
+        s = scene.structure
+    assert run_scene(scene, tmp_path, None)["status"] == "ok"
+    t, tip = read_series(tmp_path / "timeseries.csv", "tip_x")
+    reference = WetCantilever(*tank, s.E, s.rho, scene.fluid.rho, sides)
+    EI = s.E * s.I
+    if load is None:
+        q0 = scene.fluid.rho * abs(scene.fluid.gravity[1]) * depth
+
+        def static(y):
+            return (q0 * y**2 * (10 * length**3 - 10 * length**2 * y + 5 * length * y**2 - y**3)
+                    / (120 * length * EI))
+    else:
+        def static(y):
+            return load * y**2 * (6 * length**2 - 4 * length * y + y**2) / (24 * EI)
+    return reference, static(length), ring_against_reference(t, tip, reference, static)
 
 
 @pytest.mark.slow
@@ -262,17 +322,119 @@ def test_case1_baffle_wet_on_one_face_rings_at_the_wet_frequency_of_potential_fl
     tolerances 1e-6, 1e-8 and 2e-9. The implicit scheme (no lag) at dt_s = 2 ms: the
     default added-mass scheme on this undamped baffle loses it (the Courant guard stops
     it at t = 0.23 s: its estimate's excess on the short modes, mpsfem.coupled)."""
-    from mpsfem.wet_modes import WetCantilever
-
-    scene = load_scene(CASE1, ONE_FACE_CASE1)
-    assert run_scene(scene, tmp_path, None)["status"] == "ok"
-    t, tip = read_series(tmp_path / "timeseries.csv", "tip_x")
-    s = scene.structure
-    length = s.tip[1] - s.root[1]
-    reference = WetCantilever(0.609, 0.0574, s.root[0], length, s.thickness, s.E, s.rho,
-                              scene.fluid.rho, "left")
-    frequency, _, _ = damped_fit(t, tip, reference.f[0])
+    reference, _, (frequency, *_) = ring_in_still_water(tmp_path, CASE1, ONE_FACE_CASE1, "left")
     assert frequency == pytest.approx(reference.f[0], rel=0.03)
+    assert reference.f_dry[0] > 1.3 * reference.f[0]
+
+
+CASE2 = CASE1.parent / "case2.toml"
+
+LATTICE_4MM = ["fluid.l0=0.0041", "fluid.dt=4e-4", "coupling.k=3", "structure.dt=1.2e-3",
+               "output.every=1.2e-3"]
+"""l0 = 4.1 mm, the structure step 1.2 ms (three fluid steps), the tip sampled at each."""
+
+STIFF_RING = {
+    "case1": (CASE1, 190.0, STILL_WATER + LATTICE_4MM + [
+        "time.end=0.12", "structure.E=2.4e8",
+        "fluid.blocks=[{min=[0.0032,0.0],max=[0.3025,0.0574]},"
+        "{min=[0.3065,0.0],max=[0.6058,0.0574]}]"]),
+    "case2": (CASE2, 360.0, STILL_WATER + [
+        "fluid.l0=0.0082", "fluid.dt=8e-4", "coupling.k=2", "structure.dt=1.6e-3",
+        "output.every=1.6e-3", "time.end=0.2", "structure.E=3.6e9",
+        "fluid.blocks=[{min=[0.0073,0.0],max=[0.3025,0.1148]},"
+        "{min=[0.3065,0.0],max=[0.6017,0.1148]}]"]),
+}
+"""The Case 1 and Case 2 tanks at rest with water (:data:`STILL_WATER`), 14 rows of
+particles deep (l0 = 4.1 and 8.2 mm), the baffles 40 and 600 times stiffer than the
+cases' (E = 0.24 and 3.6 GPa), so that omega_1^2 L / g is about 265 wet on both faces at
+the cases' density, and a uniform step load q (N/m per metre of depth) that bends the tip
+by l0/20; the structure step resolves the first wet mode (omega_1 dt_s = 0.26 and 0.24),
+the tip is sampled at the structure steps (in between it holds the last step's value);
+water on both faces, 73 and 36 spacings wide on each side. The implicit scheme: the default
+added-mass scheme loses these undamped baffles wet on both faces (the Courant guard stops
+Case 1 at t = 0.114 s and Case 2 at 0.109 s, the tips at 9 and 11 times their static
+deflection: its estimate's excess on the short modes, mpsfem.coupled)."""
+
+
+def stiff_ring(tmp_path, case, sides, ratio=None, extra=()):
+    """:func:`ring_in_still_water` of ``case`` (:data:`STIFF_RING`), then the overrides
+    ``extra``, wet on ``sides`` ("both", or "left" where ``extra`` keeps only the left
+    block), the baffle's density the case's or the one of m_a/m_s = ``ratio``: both faces
+    under the uniform step load, one face released into its hydrostatic load."""
+    path, load, overrides = STIFF_RING[case]
+    return ring_in_still_water(tmp_path, path, overrides + list(extra), sides,
+                               load if sides == "both" else None, ratio)
+
+
+BOTH_FACES = [
+    # tank, m_a/m_s in the reference (None: the case's density, 1100 kg/m^3)
+    ("case1", 1.0),
+    ("case1", None),
+    ("case1", 50.0),
+    ("case2", None),
+]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("case, ratio", BOTH_FACES)
+def test_baffle_wet_on_both_faces_rings_at_the_wet_frequency_of_potential_flow(tmp_path, case,
+                                                                               ratio):
+    """The Case 1 and Case 2 baffles with water on both faces (:data:`STIFF_RING`), under a
+    uniform step load, ring about their static deflection at their first wet frequency: the
+    fitted frequency lies within 3 % of linear potential flow with the beam's dry modes in
+    the same tank, p = 0 at the surface (mpsfem.wet_modes), the fitted mean within 3 % of
+    the static deflection, and the first peak of the fitted curve within 5 % of the time of
+    the reference's step response (the impulsive start). Measured (frequency against the
+    reference, modal added-mass ratio m_a/m_s, omega_1^2 L / g, first-peak time):
+    Case 1 at 6847 kg/m^3, 26.20 Hz against 25.92 Hz (+1.1 %), m_a/m_s = 1.0, 155,
+    +0.1 %; at 1100 kg/m^3, 34.12 against 33.90 Hz (+0.6 %), 6.2, 265, -3.1 %; at
+    137 kg/m^3, 36.31 against 36.11 Hz (+0.6 %), 50, 301, -2.2 %; Case 2 at 1100 kg/m^3,
+    24.43 against 24.04 Hz (+1.7 %), 12.5, 267, -4.3 %. The mean 0.997-0.999 of the
+    static deflection; the first peak reaches 0.84-0.92 of the reference's height (the
+    particle fluid damps the ring; the reference is undamped). The dry frequency is 1.42
+    to 7.2 times the wet one. The surface condition p = 0 wants omega_1^2 L / g large:
+    the surface's gravity, which it leaves out, stiffens the particle ring. With the
+    baffles ten and two hundred times stiffer than the cases' (omega_1^2 L / g = 66 and 89
+    at 1100 kg/m^3), under a tip load, the ring ran 5.6 % and 5.1 % fast (Case 2: 5.2 % at
+    l0 = 4.1 mm, so not the resolution), and 13.7 % in Case 2 with g four times larger:
+    those points miss 3 %, hence the stiffer baffles here. A tip point load in place of
+    the uniform one brings the first peak 8.6 % (Case 1) and 8.4 % (Case 2) early, the
+    frequency unchanged: the higher modes it excites, which shift the reference's first
+    maximum, are damped out of the particle fluid's ring."""
+    reference, static, (frequency, mean, peak, reference_peak, _) = stiff_ring(
+        tmp_path, case, "both", ratio)
+    assert frequency == pytest.approx(reference.f[0], rel=0.03)
+    assert mean == pytest.approx(static, rel=0.03)
+    assert peak == pytest.approx(reference_peak, rel=0.05)
+    assert reference.omega[0] ** 2 * reference.L / 9.81 > 150
+    assert reference.f_dry[0] > 1.3 * reference.f[0]
+
+
+CASE2_ONE_FACE = LATTICE_4MM + ["time.end=0.15",
+                                 "fluid.blocks=[{min=[0.0032,0.0],max=[0.3025,0.1148]}]"]
+"""Case 2's baffle of :data:`STIFF_RING` wet on its left face, on Case 1's lattice: 28 rows
+of l0 = 4.1 mm, 73 spacings up to the face."""
+
+
+@pytest.mark.slow
+def test_case2_baffle_wet_on_one_face_rings_at_the_wet_frequency_of_potential_flow(tmp_path):
+    """The Case 2 baffle wet on one face (:data:`CASE2_ONE_FACE`), released straight into
+    the water's hydrostatic load (an impulsive start), rings about its static deflection at
+    its first wet frequency: the fitted frequency within 3 % of linear potential flow with
+    the beam's dry modes in the same tank, p = 0 at the surface (mpsfem.wet_modes), and
+    the first peak of the fitted curve within 5 % of the time of the reference's step
+    response. Measured: 33.20 Hz against 32.82 Hz (+1.2 %), modal added-mass ratio 6.2,
+    omega_1^2 L / g = 498, the dry frequency 2.7 times the wet one; the first peak +3.7 %.
+    On the 14 rows of l0 = 8.2 mm of :data:`STIFF_RING`: +2.9 % (the same at PPE
+    tolerances 1e-6 to 1e-8) and +2.3 %: the excess falls with l0 like the offset of the
+    particles' surface, their p = 0 at the top row's centres half a spacing under the
+    reference's; the fitted mean, 0.93 (0.85 at 8.2 mm) of the static deflection under
+    rho g (h - y), shows the same shallower column."""
+    reference, _, (frequency, _, peak, reference_peak, _) = stiff_ring(
+        tmp_path, "case2", "left", extra=CASE2_ONE_FACE)
+    assert frequency == pytest.approx(reference.f[0], rel=0.03)
+    assert peak == pytest.approx(reference_peak, rel=0.05)
+    assert reference.omega[0] ** 2 * reference.L / 9.81 > 150
     assert reference.f_dry[0] > 1.3 * reference.f[0]
 
 
