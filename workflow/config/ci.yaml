@@ -136,6 +136,9 @@ fluid:
 # Case 1's amplitude at this level moves by up to 4 % from one realisation to the next
 # (runs that differ only in the PPE tolerance, 1e-9 to 1e-5: 10.03-10.81 mm), so a change
 # that alters the realisation can come near the band without changing the physics.
+# Case 3 moves as much: with the multigrid built on the PPE matrix itself rather than on
+# its near part (both solve to the same tolerance) its amplitude and period were 49.72 mm
+# and 1.490 s against 47.27 mm and 1.554 s (5 % and 4 %).
 coupled:
   tank: [0.609, 0.3445]
   k: 10
@@ -153,8 +156,8 @@ coupled:
       reference: {folder: data/reference/case1, rms: 0.3, period: 0.1}
       regression:
         status: ok
-        tip_amplitude_mm: {value: 10.81, rtol: 0.05}
-        tip_period_s: {value: 1.6182, rtol: 0.05}
+        tip_amplitude_mm: {value: 10.59, rtol: 0.05}
+        tip_period_s: {value: 1.6482, rtol: 0.05}
         fluid_particles: {value: 518, atol: 0}
     case2:
       scene: workflow/scenes/case2.toml
@@ -167,8 +170,8 @@ coupled:
       reference: {folder: data/reference/case2, rms: 0.3, period: 0.1}
       regression:
         status: ok
-        tip_amplitude_mm: {value: 87.97, rtol: 0.05}
-        tip_period_s: {value: 1.1715, rtol: 0.05}
+        tip_amplitude_mm: {value: 88.01, rtol: 0.05}
+        tip_period_s: {value: 1.1689, rtol: 0.05}
         fluid_particles: {value: 1036, atol: 0}
     case3:
       scene: workflow/scenes/case3.toml
@@ -181,8 +184,8 @@ coupled:
       reference: {folder: data/reference/case3, rms: 0.3, period: 0.1}
       regression:
         status: ok
-        tip_amplitude_mm: {value: 49.72, rtol: 0.05}
-        tip_period_s: {value: 1.4903, rtol: 0.05}
+        tip_amplitude_mm: {value: 47.27, rtol: 0.05}
+        tip_period_s: {value: 1.5537, rtol: 0.05}
         fluid_particles: {value: 518, atol: 0}
 
 # The stability map reduced for CI (the layout of workflow/config/paper.yaml): fewer
