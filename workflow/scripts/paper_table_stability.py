@@ -8,11 +8,15 @@ Macros (n/a where the configuration has no such cell):
   map, how many reached their end, the sum of the time loops' wall times (min);
 - per panel P (CamelCase): ``\StabilityStopsP``, the stopped cells as "x, y: guard at
   t s", and ``\StabilityErrorsP``, "x, y: error" of the cells with a reference;
-- the plain exchange on the density panels P (density, undamped):
+- the plain exchange on the density panels P (density, undamped), densities at which
+  the added-mass scheme stops too left out:
   ``\StabilityPPlainUnstable`` (the heaviest baffle, kg/m^3, with which it stops) and
   ``\StabilityPPlainStable`` (the lightest with which it completes), with the mean
   added-mass ratios the added-mass scheme estimates for the same baffles,
-  ``\StabilityPPlainUnstableRatio`` and ``\StabilityPPlainStableRatio``;
+  ``\StabilityPPlainUnstableRatio`` and ``\StabilityPPlainStableRatio``, and
+  ``\StabilityPPlainBound``, the bound they make in words ("completes at ... and stops
+  at ..., estimated ratios of ...: the measured bound lies between these", or that
+  there is none);
 - ``\StabilityBaseEnd``, ``\StabilityRollEnd``, ``\StabilitySlamEnd`` (s): the end
   times of the stiffness, roll and slam panels; ``\StabilityTankSpacing`` (mm): the
   spacing of the tank cells;
@@ -58,16 +62,35 @@ def outcome(row) -> str:
 def plain_bound(table, panel):
     """(density, ratio) of the heaviest baffle the plain exchange stops with and of the
     lightest it completes with, on a density panel (None and NaN where there is none):
-    the ratio is the mean estimate of the added-mass cell of the same density."""
+    the ratio is the mean estimate of the added-mass cell of the same density. A density
+    at which the added-mass scheme stops too says nothing of the exchange and counts on
+    neither side."""
     rows = table[table.panel == panel]
-    plain = rows[rows.scheme == "plain"]
-    estimate = dict(zip(rows[rows.scheme == "added_mass"].x.astype(float),
-                        rows[rows.scheme == "added_mass"].added_mass_ratio))
+    added = rows[rows.scheme == "added_mass"]
+    estimate = dict(zip(added.x.astype(float), added.added_mass_ratio))
+    both_stop = set(added[added.status != "ok"].x.astype(float))
+    plain = rows[(rows.scheme == "plain") & ~rows.x.astype(float).isin(both_stop)]
     out = []
     for cells, pick in ((plain[plain.status != "ok"], max), (plain[plain.status == "ok"], min)):
         x = pick(cells.x.astype(float)) if len(cells) else None
         out.append((x, estimate.get(x, math.nan) if x is not None else math.nan))
     return out
+
+
+def bound_words(unstable, stable) -> str:
+    """The plain exchange's bound on a density panel in words, from the (density, ratio)
+    pairs of :func:`plain_bound`."""
+    (stop, stop_ratio), (done, done_ratio) = unstable, stable
+    if done is None:
+        return "completes at none of the densities at which the added-mass scheme completes"
+    if stop is None:
+        return f"stops at none of them (it completes down to {done:g}~kg/m$^3$)"
+    if done < stop:
+        return (f"completes at {done:g}~kg/m$^3$ yet stops at {stop:g}~kg/m$^3$: no single"
+                " bound")
+    return (f"completes at {done:g}~kg/m$^3$ and stops at {stop:g}~kg/m$^3$, estimated ratios"
+            f" of {fixed(done_ratio, '.3g')} and {fixed(stop_ratio, '.3g')}: the measured"
+            " bound lies between these")
 
 
 def main(snakemake):
@@ -111,9 +134,12 @@ def main(snakemake):
         macros[f"StabilityErrors{name}"] = spoken_list(errors) if errors else NOT_AVAILABLE
     for panel in ("density", "undamped"):
         name = camel(panel)
-        for side, (x, ratio) in zip(("Unstable", "Stable"), plain_bound(table, panel)):
+        bound = plain_bound(table, panel)
+        for side, (x, ratio) in zip(("Unstable", "Stable"), bound):
             macros[f"Stability{name}Plain{side}"] = NOT_AVAILABLE if x is None else f"{x:g}"
             macros[f"Stability{name}Plain{side}Ratio"] = fixed(ratio, ".3g")
+        macros[f"Stability{name}PlainBound"] = (bound_words(*bound)
+                                                if (table.panel == panel).any() else NOT_AVAILABLE)
     for name, panel in (("Base", "stiffness"), ("Roll", "roll"), ("Slam", "slam")):
         rows = table[table.panel == panel]
         macros[f"Stability{name}End"] = (spoken_list(sorted({f"{e:g}" for e in rows.end}))
