@@ -220,7 +220,8 @@ def test_ppe_near_part_twin_row_sums_and_bound(cloud, ref):
                               near=S.AMG_NEAR * RE_L)
     close(near, want)
     assert np.array_equal(near, near.T)
-    close(near.sum(axis=1), full.sum(axis=1), 1e-12 * np.abs(full).max())
+    np.testing.assert_allclose(near.sum(axis=1), full.sum(axis=1), rtol=0,
+                               atol=1e-12 * np.abs(full).max())
     assert 0 < a.near.indptr[-1] < 0.7 * a.indptr[-1]
     gap = np.linalg.eigvalsh(full - near)
     assert gap.min() > -1e-12 * np.abs(full).max() and gap.max() > 0.0

@@ -125,13 +125,13 @@ class Multigrid:
     where it carries one (``CSR.near``, ``assemble``), a symmetric M-matrix with the row
     sums of A and under half its couplings, positive definite where every group of
     unknowns its couplings join touches the free surface (as A is for its own, wider
-    couplings; a group cut off from the surface within 2.5 l0 stops the solve with the
-    set-up's error below). The V-cycle then
-    approximates A_s^{-1}, and since A_s <= A with equal row sums, A_s^{-1} is a good
-    preconditioner of A (the conjugate gradients iterate with A; measured on the
-    benchmark's PPE, 12,008 unknowns: 7 iterations to 1e-6 from the warm start either
-    way, the V-cycle 1.3 ms on A_s against 2.9-3.9 ms on A, one thread). A later matrix, over other
-    unknowns at other positions, reuses its coarse levels: it is smoothed with its own
+    couplings: a group that touches the surface only through couplings longer than
+    2.5 l0 would leave A_s singular). The V-cycle then approximates A_s^{-1}, and since
+    A_s <= A with equal row sums, A_s^{-1} is a good preconditioner of A (the conjugate
+    gradients iterate with A; measured on the benchmark's PPE, 12,008 unknowns: 7
+    iterations to 1e-6 from the warm start either way, the V-cycle 1.3 ms on A_s against
+    2.9-3.9 ms on A, one thread). A later matrix, over other unknowns at other positions,
+    reuses its coarse levels: it is smoothed with its own
     matrix, and each of its unknowns joins the first-level aggregate of the cell its
     position lies in (``map_to_cells``; none in a cell that held no unknown). With
     symmetric Gauss-Seidel smoothing around any symmetric positive definite coarse
